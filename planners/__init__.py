@@ -1,0 +1,14 @@
+"""Planners: nodes that compute in a worker and write their result to the blackboard."""
+
+from __future__ import annotations
+
+from tactree.registry import Registry
+
+__all__ = ["register"]
+
+
+def register(registry: Registry) -> None:
+    """Add the built-in planners to ``registry``."""
+    from tactree.planners import grasp_geometry
+
+    registry.add(grasp_geometry.PLANNER, origin="tactree.planners")

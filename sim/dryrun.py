@@ -1,0 +1,306 @@
+"""The ``dryrun`` backend: a light kinematic world for tree-logic tests.
+
+Commands complete after their nominal duration (distance / speed), sensors
+return nominal values, and faults can be scripted. One contact model is kept
+so insertion logic can be exercised: while the tool point is inside a
+holder's seat (within ``capture_radius`` of its axis), the sensorized
+finger's pressure pattern shifts in proportion to the depth reached. This is
+**not** evidence that a skill works on a real or simulated cell; the MuJoCo
+backend is.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Annotated, Literal
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field
+
+from tactree.backend import Command, CommandStatus, Pose, Wrench
+from tactree.perception.tactile_indicator import TAXEL_COLS, TAXEL_PITCH, TAXEL_ROWS, taxel_coordinates
+from tactree.sim.cell_description import Cell
+from tactree.trees.units import Duration, Force, Length
+
+__all__ = ["DryrunFaults", "DryrunBackend"]
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class CommandFault(_Strict):
+    """Make the ``nth`` command of ``kind`` on ``device`` fail with ``reason``."""
+
+    device: str
+    kind: str
+    nth: Annotated[int, Field(ge=1)] = 1
+    reason: str = "scripted fault"
+
+
+class SignalFault(_Strict):
+    """Override a sensor signal between ``start`` and ``end`` of run time."""
+
+    signal: Literal["proximity", "force", "tactile_dead"]
+    device: str = "left"
+    value: float | None = None
+    start: Duration = 0.0
+    end: Duration = 1e9
+
+
+class DryrunFaults(_Strict):
+    """Scripted faults of the dryrun world (a spec's ``faults:`` block)."""
+
+    commands: list[CommandFault] = []
+    signals: list[SignalFault] = []
+    holder_offsets: dict[str, Annotated[list[Length], Field(min_length=3, max_length=3)]] = {}
+    wrist_force: dict[str, Force] = {}
+
+
+@dataclass
+class _Clock:
+    t: float = 0.0
+
+    def now(self) -> float:
+        return self.t
+
+
+@dataclass
+class _Motion:
+    command: Command
+    target: np.ndarray
+    rpy: tuple[float, float, float]
+    speed: float
+
+
+class _Device:
+    def __init__(self, world: DryrunBackend, name: str) -> None:
+        self.world = world
+        self.name = name
+
+    def _start(self, kind: str, **details: object) -> Command:
+        return self.world._issue(Command(self.name, kind, details=dict(details)))
+
+
+class DryrunArm(_Device):
+    def __init__(self, world: DryrunBackend, name: str, home: Pose) -> None:
+        super().__init__(world, name)
+        self._p = np.asarray(home.p_world, dtype=float)
+        self._rpy = home.rpy_world
+        self._motion: _Motion | None = None
+
+    def pose(self) -> Pose:
+        return Pose(tuple(float(v) for v in self._p), self._rpy)  # type: ignore[arg-type]
+
+    def wrench(self) -> Wrench:
+        return Wrench((0.0, 0.0, -self.world.faults.wrist_force.get(self.name, 0.0)))
+
+    def move_to(self, target: Pose, speed: float) -> Command:
+        cmd = self._start("move_to", target=target.p_world)
+        self._begin(cmd, np.asarray(target.p_world, dtype=float), target.rpy_world, speed)
+        return cmd
+
+    def move_linear(self, direction: tuple[float, float, float], speed: float, max_travel: float) -> Command:
+        d = np.asarray(direction, dtype=float)
+        d /= np.linalg.norm(d)
+        cmd = self._start("move_linear", direction=tuple(d), max_travel=max_travel)
+        self._begin(cmd, self._p + d * max_travel, self._rpy, speed)
+        return cmd
+
+    def _begin(self, cmd: Command, target: np.ndarray, rpy: tuple[float, float, float], speed: float) -> None:
+        if self._motion is not None:
+            self._motion.command.cancel()
+        self._motion = _Motion(cmd, target, rpy, max(speed, 1e-6)) if cmd.status is CommandStatus.RUNNING else None
+
+    def step(self, dt: float) -> None:
+        m = self._motion
+        if m is None:
+            return
+        if m.command.done:
+            self._motion = None
+            return
+        delta = m.target - self._p
+        dist = float(np.linalg.norm(delta))
+        reach = m.speed * dt
+        if dist <= reach + 1e-12:
+            self._p = m.target.copy()
+            self._rpy = m.rpy
+            m.command.status = CommandStatus.SUCCEEDED
+            self._motion = None
+        else:
+            self._p = self._p + delta * (reach / dist)
+
+    def stop(self) -> None:
+        if self._motion is not None:
+            self._motion.command.cancel()
+            self._motion = None
+
+
+class DryrunGripper(_Device):
+    REST_VOLTAGE = 0.2
+    """Voltage of an unloaded taxel [V]."""
+
+    def __init__(self, world: DryrunBackend, name: str, arm: DryrunArm) -> None:
+        super().__init__(world, name)
+        self.arm = arm
+        self._width = 0.04
+        self._target = 0.04
+        self._speed = 0.05
+        self._command: Command | None = None
+
+    def width(self) -> float:
+        return self._width
+
+    def move(self, width: float, speed: float, max_force: float) -> Command:
+        if self._command is not None:
+            self._command.cancel()
+        cmd = self._start("move", width=width, max_force=max_force)
+        self._command = cmd if cmd.status is CommandStatus.RUNNING else None
+        self._target, self._speed = float(width), max(float(speed), 1e-6)
+        return cmd
+
+    def step(self, dt: float) -> None:
+        cmd = self._command
+        if cmd is None or cmd.done:
+            self._command = None
+            return
+        delta = self._target - self._width
+        if abs(delta) <= self._speed * dt:
+            self._width = self._target
+            cmd.status = CommandStatus.SUCCEEDED
+            self._command = None
+        else:
+            self._width += np.sign(delta) * self._speed * dt
+
+    def tactile(self) -> np.ndarray:
+        v = np.full((TAXEL_ROWS, TAXEL_COLS), self.REST_VOLTAGE)
+        shift = self.world._seat_depth_reached(self.arm) * self.world.TACTILE_GAIN
+        if shift > 0.0:
+            coords = taxel_coordinates()
+            sigma = TAXEL_PITCH
+            d2 = (coords[..., 0] - 4.0 * shift) ** 2 + coords[..., 1] ** 2
+            v = v + 2.0 * np.exp(-d2 / (2 * sigma**2))
+        for fault in self.world._active_signals("tactile_dead", self.name):
+            v[:] = 0.0
+        return v
+
+    def proximity(self) -> float | None:
+        for fault in self.world._active_signals("proximity", self.name):
+            return fault.value
+        return self.world.NOMINAL_PROXIMITY
+
+    def stop(self) -> None:
+        if self._command is not None:
+            self._command.cancel()
+            self._command = None
+
+
+class DryrunTool(_Device):
+    CYCLE_TIME = 1.5
+    """Duration of one taping cycle [s] (the C-shaped holder turns twice, §3.3.6)."""
+
+    def __init__(self, world: DryrunBackend, name: str) -> None:
+        super().__init__(world, name)
+        self._command: Command | None = None
+        self._left = 0.0
+
+    def trigger(self, at: str) -> Command:
+        cmd = self._start("trigger", at=at)
+        self._command, self._left = cmd, self.CYCLE_TIME
+        return cmd
+
+    def step(self, dt: float) -> None:
+        cmd = self._command
+        if cmd is None or cmd.done:
+            self._command = None
+            return
+        self._left -= dt
+        if self._left <= 1e-12:
+            cmd.status = CommandStatus.SUCCEEDED
+            self._command = None
+
+    def stop(self) -> None:
+        if self._command is not None:
+            self._command.cancel()
+            self._command = None
+
+
+class DryrunCamera:
+    def __init__(self, name: str, cell: Cell) -> None:
+        self.name = name
+        self._cloud = np.array([c.pose.xyz for c in cell.clips.values()], dtype=float).reshape(-1, 3)
+
+    def point_cloud(self) -> np.ndarray:
+        return self._cloud.copy()
+
+
+@dataclass
+class DryrunBackend:
+    """The kinematic world; see the module docstring."""
+
+    cell: Cell
+    faults: DryrunFaults = field(default_factory=DryrunFaults)
+    name: str = "dryrun"
+
+    TACTILE_GAIN = 0.05
+    """Centroid shift per metre of seat depth reached (0.2 mm at 4 mm)."""
+    NOMINAL_PROXIMITY = 0.006
+    """Fingertip proximity reading with a wire between the fingers [m]."""
+    CAPTURE_RADIUS = 0.002
+    """Lateral distance from a holder axis within which insertion engages [m]."""
+
+    def __post_init__(self) -> None:
+        self.clock = _Clock()
+        self._issued: list[Command] = []
+        self._counts: dict[tuple[str, str], int] = {}
+        left = DryrunArm(self, "left", Pose((-0.3, 0.0, 0.3)))
+        right = DryrunArm(self, "right", Pose((0.3, 0.0, 0.3)))
+        self.arms = {"left": left, "right": right}
+        self.grippers = {"left": DryrunGripper(self, "left", left)}
+        self.tools = {"taping_gun": DryrunTool(self, "taping_gun")}
+        self.cameras = {"board": DryrunCamera("board", self.cell)}
+        self.human = None
+
+    def _issue(self, cmd: Command) -> Command:
+        key = (cmd.device, cmd.kind)
+        self._counts[key] = self._counts.get(key, 0) + 1
+        for fault in self.faults.commands:
+            if (fault.device, fault.kind) == key and fault.nth == self._counts[key]:
+                cmd.status, cmd.reason = CommandStatus.FAILED, fault.reason
+        self._issued.append(cmd)
+        return cmd
+
+    def _active_signals(self, signal: str, device: str) -> list[SignalFault]:
+        t = self.clock.t
+        return [f for f in self.faults.signals if f.signal == signal and f.device == device and f.start <= t < f.end]
+
+    def _seat_depth_reached(self, arm: DryrunArm) -> float:
+        p = arm._p
+        for name, holder in self.cell.holders.items():
+            seat = np.asarray(holder.pose.xyz) + np.asarray(self.faults.holder_offsets.get(holder.branch, (0, 0, 0)))
+            axis = np.asarray(holder.insertion_axis, dtype=float)
+            axis /= np.linalg.norm(axis)
+            entry = seat - axis * holder.seat_depth
+            along = float(np.dot(p - entry, axis))
+            lateral = float(np.linalg.norm((p - entry) - along * axis))
+            if 0.0 < along and lateral <= self.CAPTURE_RADIUS:
+                return min(along, holder.seat_depth)
+        return 0.0
+
+    def step(self, dt: float) -> None:
+        self.clock.t += dt
+        for device in (*self.arms.values(), *self.grippers.values(), *self.tools.values()):
+            device.step(dt)
+
+    def active_commands(self) -> list[Command]:
+        self._issued = [c for c in self._issued if not c.done]
+        return list(self._issued)
+
+    def stop_all(self) -> None:
+        for device in (*self.arms.values(), *self.grippers.values(), *self.tools.values()):
+            device.stop()
+        for cmd in self._issued:
+            cmd.cancel()
+
+    def close(self) -> None:
+        self.stop_all()

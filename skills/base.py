@@ -1,0 +1,163 @@
+"""The base of every built-in skill: a non-blocking program of backend commands.
+
+A skill writes :meth:`SkillBehaviour.program` as a generator. It *yields* a
+:class:`~tactree.backend.Command` to wait until that command completes (a
+failed command fails the skill), yields ``None`` to wait one tick, returns a
+short message to succeed, and raises :class:`~tactree.errors.SkillFailure` to
+fail with a reason. The py_trees lifecycle maps onto it (py_trees'
+``demos/action.py`` contract): ``initialise`` binds params and starts the
+program, ``update`` advances it by at most one command per tick and never
+blocks, ``terminate`` cancels every command the skill started and stops its
+devices. Any exception in a program becomes this node's FAILURE.
+"""
+
+from __future__ import annotations
+
+import abc
+from collections.abc import Callable, Generator, Mapping, Sequence
+from typing import Any, ClassVar
+
+import py_trees
+from pydantic import BaseModel
+
+from tactree.backend import Command, CommandStatus
+from tactree.context import BLACKBOARD_NAMESPACE, RunContext
+from tactree.errors import SkillFailure, failure_reason
+from tactree.registry import GuardRef, SkillInfo
+from tactree.trees.binding import ParamsBinding
+
+__all__ = ["Program", "SkillBehaviour", "skill"]
+
+Program = Generator["Command | None", None, "str | None"]
+Status = py_trees.common.Status
+
+
+class SkillBehaviour(py_trees.behaviour.Behaviour):
+    """A skill node; subclasses implement :meth:`program` and may override :meth:`stop_devices`."""
+
+    INFO: ClassVar[SkillInfo]
+
+    def __init__(self, name: str, binding: ParamsBinding, ctx: RunContext) -> None:
+        super().__init__(name)
+        self.binding = binding
+        self.ctx = ctx
+        self.params: Any = binding.instance
+        self._program: Program | None = None
+        self._waiting: Command | None = None
+        self._started: list[Command] = []
+        self._pending_failure: str | None = None
+        self._board = None
+        if binding.refs:
+            self._board = self.attach_blackboard_client(name=f"{name}.params", namespace=BLACKBOARD_NAMESPACE)
+            for key in binding.refs.values():
+                self._board.register_key(key, access=py_trees.common.Access.READ)
+
+    # -- what subclasses write -------------------------------------------------
+    @abc.abstractmethod
+    def program(self) -> Program:
+        """The skill's steps; see the module docstring."""
+
+    def stop_devices(self) -> None:
+        """Stop the devices this skill drives (called when halted)."""
+
+    # -- py_trees lifecycle ----------------------------------------------------
+    def initialise(self) -> None:
+        self._waiting = None
+        self._started = []
+        self._pending_failure = None
+        try:
+            if self._board is not None:
+                self.params = self.binding.resolve(self._board.get)
+            self._program = self.program()
+        except Exception as exc:  # a bad blackboard value or a broken program
+            self._program = None
+            self._pending_failure = failure_reason(exc)
+
+    def update(self) -> Status:
+        if self._pending_failure is not None or self._program is None:
+            self.feedback_message = self._pending_failure or "skill did not start"
+            return Status.FAILURE
+        try:
+            return self._advance()
+        except Exception as exc:  # every exception becomes this node's FAILURE
+            self.feedback_message = failure_reason(exc)
+            return Status.FAILURE
+
+    def _advance(self) -> Status:
+        program = self._program
+        waiting = self._waiting
+        if waiting is not None:
+            if waiting.status is CommandStatus.RUNNING:
+                return Status.RUNNING
+            if waiting.status is not CommandStatus.SUCCEEDED:
+                raise SkillFailure(f"{waiting.device} {waiting.kind} {waiting.status.value}: {waiting.reason}")
+            self._waiting = None
+        try:
+            step = next(program)  # type: ignore[arg-type]
+        except StopIteration as done:
+            self.feedback_message = done.value or "done"
+            return Status.SUCCESS
+        if isinstance(step, Command):
+            self._started.append(step)
+            self._waiting = step
+            self.feedback_message = f"{step.device}: {step.kind}"
+        return Status.RUNNING
+
+    def terminate(self, new_status: Status) -> None:
+        for command in self._started:
+            command.cancel()
+        self._started = []
+        self._waiting = None
+        if self._program is not None:
+            self._program.close()
+            self._program = None
+        if new_status is Status.INVALID:
+            self.stop_devices()
+
+    # -- helpers for programs --------------------------------------------------
+    def send(self, command: Command) -> Command:
+        """Track a command the program polls itself (instead of yielding it), so halting stops it."""
+        self._started.append(command)
+        return command
+
+    def fail(self, reason: str) -> None:
+        """End the skill in FAILURE with ``reason``."""
+        raise SkillFailure(reason)
+
+    def wait_for(self, seconds: float) -> Program:
+        """Wait ``seconds`` of run time without blocking."""
+        until = self.ctx.now() + seconds
+        while self.ctx.now() < until - 1e-9:
+            yield None
+        return None
+
+
+def _guards(items: Sequence[str | tuple[str, Mapping[str, Any]]]) -> tuple[GuardRef, ...]:
+    return tuple(GuardRef(i) if isinstance(i, str) else GuardRef(i[0], dict(i[1])) for i in items)
+
+
+def skill(
+    name: str,
+    params: type[BaseModel],
+    summary: str,
+    resources: Mapping[str, str] | None = None,
+    pre: Sequence[str | tuple[str, Mapping[str, Any]]] = (),
+    hold: Sequence[str | tuple[str, Mapping[str, Any]]] = (),
+    post: Sequence[str | tuple[str, Mapping[str, Any]]] = (),
+) -> Callable[[type[SkillBehaviour]], type[SkillBehaviour]]:
+    """Class decorator declaring a :class:`SkillBehaviour` subclass as skill ``name``."""
+
+    def wrap(cls: type[SkillBehaviour]) -> type[SkillBehaviour]:
+        cls.INFO = SkillInfo(
+            name=name,
+            params=params,
+            factory=cls,  # type: ignore[arg-type]
+            summary=summary,
+            resources=dict(resources or {}),
+            pre=_guards(pre),
+            hold=_guards(hold),
+            post=_guards(post),
+        )
+        return cls
+
+    return wrap

@@ -1,0 +1,51 @@
+"""Pieces shared by the built-in skills: params base, arm names, motion steps."""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal
+
+from pydantic import BaseModel, ConfigDict, Field
+
+from tactree.backend import Arm, Gripper, Pose
+from tactree.skills.base import Program
+from tactree.trees.units import Force, Length, Velocity
+
+__all__ = ["ArmName", "SkillParams", "MotionParams", "approach", "retreat", "set_gripper"]
+
+ArmName = Literal["left", "right"]
+"""``left`` carries the gripper with the sensorized finger, ``right`` the taping gun (§3.2)."""
+
+
+class SkillParams(BaseModel):
+    """Base of every built-in params model: unknown fields are errors, values frozen."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class MotionParams(SkillParams):
+    """Fields every moving skill shares."""
+
+    speed: Annotated[Velocity, Field(gt=0, le=1.0, description="free-space Cartesian speed")] = 0.25
+    approach_height: Annotated[Length, Field(gt=0, le=0.3, description="height of approach/retreat above a target")] = 0.05
+
+
+def approach(arm: Arm, target: Pose, height: float, speed: float, slow: float | None = None) -> Program:
+    """Move above ``target`` by ``height`` [m], then down onto it (at ``slow`` [m/s] if given)."""
+    yield arm.move_to(target.offset((0.0, 0.0, height)), speed)
+    yield arm.move_to(target, slow or speed)
+    return None
+
+
+def retreat(arm: Arm, height: float, speed: float) -> Program:
+    """Move straight up by ``height`` [m] so the arm does not sweep the board."""
+    yield arm.move_to(arm.pose().offset((0.0, 0.0, height)), speed)
+    return None
+
+
+def set_gripper(gripper: Gripper, width: float, speed: float = 0.05, force: float = 20.0) -> Program:
+    """Open or close ``gripper`` to ``width`` [m]."""
+    yield gripper.move(width, speed, force)
+    return None
+
+
+GripForce = Annotated[Force, Field(gt=0, le=140, description="squeeze force when closing")]

@@ -1,0 +1,89 @@
+"""PC — pick a branch from the warehouse and lock its connector in its holder (§3.2.1, §3.4.1).
+
+The connector is carried above its holder and pushed along the holder's
+insertion axis at ``vel_max`` while the tactile indicator ‖I_c‖ (Eq. 3.1–3.2)
+is watched: passing ``indicator_threshold`` means the snap-fit tabs gave way
+and the connector locked (0.20 mm LU11, 0.25 mm LU10, 0.30 mm MO6 in §3.4.1).
+Reaching ``max_travel`` first, or a wrist force at the slip limit (≈ 28 N,
+Fig. 3.4), fails the skill with the values seen.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated
+
+import numpy as np
+from pydantic import Field
+
+from tactree.perception.tactile_indicator import indicator_norm
+from tactree.skills.base import Program, SkillBehaviour, skill
+from tactree.skills.common import ArmName, GripForce, MotionParams, approach, retreat, set_gripper
+from tactree.trees.refs import BranchName
+from tactree.trees.units import Force, Length, LengthMM, Velocity
+
+__all__ = ["PlaceConnector", "PlaceConnectorParams"]
+
+
+class PlaceConnectorParams(MotionParams):
+    connector: BranchName = Field(description="branch whose connector is placed (cell branch name)")
+    vel_max: Annotated[Velocity, Field(ge=-0.1, le=0.1, description="insertion speed; the sign is ignored (Fig. 3.14 writes −0.01)")] = 0.01
+    indicator_threshold: Annotated[LengthMM, Field(gt=0, le=5e-3, description="‖I_c‖ that signals locking (bare numbers in mm)")] = 0.2e-3
+    max_travel: Annotated[Length, Field(gt=0, le=0.05, description="insertion travel limit")] = 0.02
+    slip_force: Annotated[Force, Field(gt=0, description="wrist force that aborts the insertion (slip, Fig. 3.4)")] = 28.0
+    grip_force: GripForce = 20.0
+    arm: ArmName = "left"
+
+
+@skill(
+    "place_connector",
+    params=PlaceConnectorParams,
+    summary="PC: pick a branch and insert its connector into its holder until the tactile indicator rises",
+    resources={"arm": "{arm}", "gripper": "{arm}"},
+)
+class PlaceConnector(SkillBehaviour):
+    params: PlaceConnectorParams
+
+    def program(self) -> Program:
+        p = self.params
+        backend = self.ctx.backend
+        arm, gripper = backend.arms[p.arm], backend.grippers[p.arm]
+        cell = self.ctx.cell
+        branch = cell.branches[p.connector]
+        holder = cell.holder_for(p.connector)
+
+        yield from set_gripper(gripper, 0.04)
+        yield from approach(arm, branch.warehouse.pose(), p.approach_height, p.speed)
+        yield from set_gripper(gripper, 0.0, force=p.grip_force)
+        yield from retreat(arm, p.approach_height, p.speed)
+
+        axis = np.asarray(holder.insertion_axis, dtype=float)
+        axis /= np.linalg.norm(axis)
+        seat = holder.pose.pose()
+        start = seat.offset(tuple(-axis * holder.seat_depth))
+        yield arm.move_to(start.offset(tuple(-axis * p.approach_height)), p.speed)
+        yield arm.move_to(start, p.speed)
+
+        insertion = self.send(arm.move_linear(tuple(axis), abs(p.vel_max) or 0.01, p.max_travel))
+        yield None
+        begin = np.asarray(arm.pose().p_world)
+        peak = 0.0
+        while True:
+            travel = float(np.linalg.norm(np.asarray(arm.pose().p_world) - begin))
+            value = indicator_norm(gripper.tactile())
+            peak = max(peak, value)
+            force = arm.wrench().force_norm
+            if value >= p.indicator_threshold:
+                insertion.cancel()
+                break
+            if force >= p.slip_force:
+                insertion.cancel()
+                self.fail(f"force {force:.1f} N reached the slip limit {p.slip_force:.1f} N after {travel * 1e3:.1f} mm")
+            if insertion.done:
+                self.fail(
+                    f"indicator {peak * 1e3:.2f} mm < {p.indicator_threshold * 1e3:.2f} mm "
+                    f"after {travel * 1e3:.1f} mm travel"
+                )
+            yield None
+        yield from set_gripper(gripper, 0.04)
+        yield from retreat(arm, p.approach_height, p.speed)
+        return f"{p.connector} locked: indicator {value * 1e3:.2f} mm after {travel * 1e3:.1f} mm"

@@ -1,0 +1,80 @@
+"""tactree: behaviour-tree task orchestration for contact-rich manipulation.
+
+The Python API has the powers of the CLI::
+
+    spec = tactree.load("task_specs/fig3_14_lu11.yaml")   # validate (raises SpecError)
+    root = tactree.compile(spec, backend)                 # py_trees behaviour tree
+    result = tactree.run(spec, backend="dryrun")           # tick it to the end
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import py_trees
+
+from tactree.backend import Backend
+from tactree.context import BLACKBOARD_NAMESPACE, RunContext
+from tactree.errors import BackendError, RegistryError, SkillFailure, SpecError, TactreeError
+from tactree.registry import Registry, default_registry
+from tactree.trees.model import Spec
+from tactree.trees.runner import RunResult
+
+__version__ = "0.1.0"
+__all__ = [
+    "load",
+    "compile",
+    "run",
+    "Spec",
+    "RunResult",
+    "Registry",
+    "default_registry",
+    "TactreeError",
+    "SpecError",
+    "RegistryError",
+    "BackendError",
+    "SkillFailure",
+    "__version__",
+]
+
+
+def load(path: str | Path, registry: Registry | None = None) -> Spec:
+    """Load and validate a spec file; raises :class:`SpecError` listing every problem."""
+    from tactree.trees.loader import load_spec
+
+    return load_spec(path, registry)
+
+
+def compile(spec: Spec, backend: Backend) -> py_trees.behaviour.Behaviour:  # noqa: A001 - the API name the issue asks for
+    """Build the py_trees tree of ``spec`` acting through ``backend``."""
+    from tactree.trees.compile import compile_node
+
+    return compile_node(spec.tree, RunContext(backend))
+
+
+def clear_blackboard() -> None:
+    """Forget every ``/tactree`` blackboard key (done before each run)."""
+    storage = py_trees.blackboard.Blackboard.storage
+    for key in [k for k in storage if k.startswith(BLACKBOARD_NAMESPACE + "/")]:
+        del storage[key]
+
+
+def run(
+    spec: Spec | str | Path,
+    backend: Backend | str = "dryrun",
+    seed: int | None = None,
+    rate: float = 50.0,
+    max_time: float | None = None,
+) -> RunResult:
+    """Load (if given a path), compile and run a spec to its end; the backend is closed afterwards."""
+    from tactree.backends import create_backend
+    from tactree.trees.runner import run_tree
+
+    loaded = spec if isinstance(spec, Spec) else load(spec)
+    world = create_backend(backend, loaded, seed) if isinstance(backend, str) else backend
+    clear_blackboard()
+    try:
+        root = compile(loaded, world)
+        return run_tree(root, world, rate=rate, max_time=max_time, seed=seed)
+    finally:
+        world.close()

@@ -1,0 +1,5 @@
+"""``python -m tactree`` runs the CLI."""
+
+from tactree.cli import main
+
+main()

@@ -1,0 +1,178 @@
+"""The registry of skills, conditions and planners.
+
+Each entry is declared once: a name, a pydantic params model (documented
+fields, units, bounds), and what it needs or does. Validation, the
+``tactree skills`` listing and the JSON schema are all generated from that one
+declaration, so they cannot drift. Built-in entries come from
+``tactree.skills``, ``tactree.perception`` and ``tactree.planners``; third-party
+packages add theirs through the entry-point group ``tactree.plugins``, whose
+entries are callables ``register(registry) -> None``.
+"""
+
+from __future__ import annotations
+
+import functools
+import string
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from importlib import metadata
+from typing import TYPE_CHECKING, Any, Literal
+
+from pydantic import BaseModel
+
+from tactree.errors import RegistryError
+
+if TYPE_CHECKING:
+    import py_trees
+
+    from tactree.context import RunContext
+    from tactree.trees.binding import ParamsBinding
+
+__all__ = [
+    "Kind",
+    "GuardRef",
+    "GuardResult",
+    "SkillInfo",
+    "ConditionInfo",
+    "PlannerInfo",
+    "Registry",
+    "default_registry",
+    "PLUGIN_GROUP",
+]
+
+PLUGIN_GROUP = "tactree.plugins"
+Kind = Literal["skill", "condition", "planner"]
+
+
+@dataclass(frozen=True)
+class GuardRef:
+    """A condition named in a skill's default pre/hold/post list, with its params."""
+
+    name: str
+    params: Mapping[str, Any] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class GuardResult:
+    """What a condition saw: pass/fail, the value, the threshold, and a sentence."""
+
+    ok: bool
+    value: float | str | None = None
+    threshold: float | str | None = None
+    message: str = ""
+
+    def describe(self, name: str) -> str:
+        """``"<name>: <message>"`` or a generic value-vs-threshold sentence."""
+        if self.message:
+            return f"{name}: {self.message}"
+        return f"{name}: value {self.value} vs threshold {self.threshold}"
+
+
+@dataclass(frozen=True)
+class SkillInfo:
+    """A registered skill.
+
+    ``factory(name, binding, ctx)`` returns a non-blocking py_trees behaviour
+    (``initialise`` sends, ``update`` polls, ``terminate`` stops); ``binding``
+    gives the params (see :class:`~tactree.trees.binding.ParamsBinding`).
+
+    ``resources`` maps a resource kind to a template over the params, e.g.
+    ``{"arm": "{arm}", "gripper": "{arm}"}``; two branches of a ``parallel``
+    may not claim the same resource.
+    """
+
+    name: str
+    params: type[BaseModel]
+    factory: Callable[[str, ParamsBinding, RunContext], py_trees.behaviour.Behaviour]
+    summary: str
+    resources: Mapping[str, str] = field(default_factory=dict)
+    pre: tuple[GuardRef, ...] = ()
+    hold: tuple[GuardRef, ...] = ()
+    post: tuple[GuardRef, ...] = ()
+    kind: Literal["skill"] = "skill"
+
+    def resources_for(self, params: Mapping[str, Any]) -> dict[str, str]:
+        """The concrete resources, e.g. ``{"arm": "left"}``, for these params."""
+        out = {}
+        for res, template in self.resources.items():
+            fields = [f for _, f, _, _ in string.Formatter().parse(template) if f]
+            if all(f in params and isinstance(params[f], str) for f in fields):
+                out[res] = template.format(**params)
+        return out
+
+
+@dataclass(frozen=True)
+class ConditionInfo:
+    """A registered condition (guard): evaluated every time it is ticked."""
+
+    name: str
+    params: type[BaseModel]
+    evaluate: Callable[[BaseModel, RunContext], GuardResult]
+    summary: str
+    kind: Literal["condition"] = "condition"
+
+
+@dataclass(frozen=True)
+class PlannerInfo:
+    """A registered planner: ``compute`` runs in a worker thread; its result goes to ``out:``."""
+
+    name: str
+    params: type[BaseModel]
+    compute: Callable[[BaseModel, RunContext], Any]
+    summary: str
+    kind: Literal["planner"] = "planner"
+
+
+Info = SkillInfo | ConditionInfo | PlannerInfo
+
+
+class Registry:
+    """Name → declaration, one table per kind."""
+
+    def __init__(self) -> None:
+        self._tables: dict[str, dict[str, Info]] = {"skill": {}, "condition": {}, "planner": {}}
+
+    def add(self, info: Info, origin: str = "") -> None:
+        """Register ``info``; a name may be registered once per kind."""
+        if not isinstance(info, (SkillInfo, ConditionInfo, PlannerInfo)):
+            raise RegistryError(f"{origin or 'plugin'}: cannot register {info!r}: not a Skill/Condition/PlannerInfo")
+        if not (isinstance(info.params, type) and issubclass(info.params, BaseModel)):
+            raise RegistryError(f"{info.kind} `{info.name}`: params must be a pydantic model class")
+        if info.params.model_config.get("extra") != "forbid":
+            raise RegistryError(f"{info.kind} `{info.name}`: params model must forbid extra fields")
+        table = self._tables[info.kind]
+        if info.name in table:
+            raise RegistryError(f"{info.kind} `{info.name}` is registered twice ({origin or 'built-in'})")
+        table[info.name] = info
+
+    def get(self, kind: Kind, name: str) -> Info | None:
+        return self._tables[kind].get(name)
+
+    def names(self, kind: Kind) -> list[str]:
+        return sorted(self._tables[kind])
+
+    def entries(self) -> list[Info]:
+        return [self._tables[k][n] for k in ("skill", "condition", "planner") for n in self.names(k)]  # type: ignore[arg-type]
+
+    def load_plugins(self) -> None:
+        """Run every ``tactree.plugins`` entry point's ``register(registry)``."""
+        for ep in metadata.entry_points(group=PLUGIN_GROUP):
+            try:
+                register = ep.load()
+                register(self)
+            except RegistryError:
+                raise
+            except Exception as exc:
+                raise RegistryError(f"plugin `{ep.name}` ({ep.value}) failed to load: {exc}") from exc
+
+
+@functools.cache
+def default_registry() -> Registry:
+    """The built-in skills, conditions and planners plus every installed plugin."""
+    from tactree import perception, planners, skills
+
+    registry = Registry()
+    for module in (skills, perception, planners):
+        module.register(registry)
+    registry.load_plugins()
+    return registry

@@ -1,0 +1,46 @@
+# The three-branch automotive wiring harness of thesis §3.4 (connectors MO6,
+# LU11, LU10) on a jig board. Board frame: origin at the board centre, x to the
+# right, y away from the operator, z up; lengths in metres, angles in degrees.
+tactree_cell: 1
+name: harness_3branch
+board:
+  size: [1.0, 0.6]
+  height: 0.0
+
+connector_types:
+  MO6:  {poles: 6, length: 0.032, first_wire_offset: 0.0045, pitch: 0.0046}
+  LU11: {poles: 3, length: 0.022, first_wire_offset: 0.0040, pitch: 0.0050}
+  LU10: {poles: 2, length: 0.018, first_wire_offset: 0.0040, pitch: 0.0050}
+
+branches:
+  MO6:
+    connector_type: MO6
+    wires: 4
+    wire_length: 0.55
+    warehouse: {xyz: [-0.45, 0.40, 0.25], rpy: [0, 0, 0]}
+  LU11:
+    connector_type: LU11
+    wires: 3
+    wire_length: 0.50
+    warehouse: {xyz: [-0.35, 0.40, 0.25], rpy: [0, 0, 0]}
+  LU10:
+    connector_type: LU10
+    wires: 2
+    wire_length: 0.45
+    warehouse: {xyz: [-0.25, 0.40, 0.25], rpy: [0, 0, 0]}
+
+holders:
+  holder_MO6:  {branch: MO6,  pose: {xyz: [-0.40, 0.15, 0.03]}, seat_depth: 0.010}
+  holder_LU11: {branch: LU11, pose: {xyz: [-0.40, 0.00, 0.03]}, seat_depth: 0.008}
+  holder_LU10: {branch: LU10, pose: {xyz: [-0.40, -0.15, 0.03]}, seat_depth: 0.008}
+
+clips:
+  clip1: {pose: {xyz: [-0.25, 0.15, 0.02], rpy: [0, 0, 0]}}
+  clip2: {pose: {xyz: [-0.25, 0.00, 0.02], rpy: [0, 0, 0]}}
+  clip3: {pose: {xyz: [-0.10, 0.00, 0.02], rpy: [0, 0, 0]}}
+  clip4: {pose: {xyz: [0.00, 0.05, 0.02], rpy: [0, 0, 30]}}
+  clip5: {pose: {xyz: [0.10, 0.00, 0.02], rpy: [0, 0, 0]}}
+  clip6: {pose: {xyz: [-0.25, -0.15, 0.02], rpy: [0, 0, 0]}}
+  clip7: {pose: {xyz: [-0.05, -0.15, 0.02], rpy: [0, 0, -20]}}
+  clip8: {pose: {xyz: [0.15, -0.12, 0.02], rpy: [0, 0, 0]}}
+  clip9: {pose: {xyz: [0.25, 0.10, 0.02], rpy: [0, 0, 0]}}

@@ -1,0 +1,47 @@
+"""Params of a compiled leaf: validated at load, or bound to blackboard keys.
+
+A param written ``$key`` takes its value from the blackboard (usually a
+planner's ``out:``) when the node starts; the whole model is then validated
+again with that value, and a bad value fails the node with a clear reason.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+from pydantic import BaseModel, ValidationError
+
+from tactree.errors import SkillFailure
+from tactree.trees.modelcheck import model_error_messages
+
+__all__ = ["ParamsBinding"]
+
+
+@dataclass
+class ParamsBinding:
+    """How a leaf gets its params: a ready ``instance``, or ``static`` values plus ``refs``."""
+
+    model: type[BaseModel]
+    static: dict[str, Any] = field(default_factory=dict)
+    refs: dict[str, str] = field(default_factory=dict)
+    context: dict[str, Any] = field(default_factory=dict)
+    instance: BaseModel | None = None
+
+    def resolve(self, read: Callable[[str], Any]) -> BaseModel:
+        """The params for this start, reading each ``$key`` through ``read``."""
+        if self.instance is not None:
+            return self.instance
+        data = dict(self.static)
+        for name, key in self.refs.items():
+            try:
+                data[name] = read(key)
+            except KeyError as exc:
+                raise SkillFailure(f"param `{name}`: blackboard key `${key}` has not been written yet") from exc
+        try:
+            return self.model.model_validate(data, context=self.context)
+        except ValidationError as exc:
+            first = model_error_messages(exc, self.model)[0]
+            where = ".".join(str(p) for p in first[0])
+            raise SkillFailure(f"param `{where}` from the blackboard is invalid: {first[2]}") from exc

@@ -1,0 +1,114 @@
+"""Failure reports ("blame"): which node failed, why, with which guard values, when.
+
+A :class:`FailureRecorder` visitor notes every node that ends a tick in
+FAILURE. When a run fails, :func:`blame` follows the chain from the root
+down through the children that failed in the final tick to the deepest one:
+that node's feedback message is the reason.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, field
+from typing import Any
+
+import py_trees
+
+__all__ = ["GuardValue", "Blame", "FailureRecorder", "blame", "node_path"]
+
+Status = py_trees.common.Status
+Behaviour = py_trees.behaviour.Behaviour
+
+
+@dataclass(frozen=True)
+class GuardValue:
+    """One guard evaluation shown in a blame: what it read against what it needed."""
+
+    name: str
+    ok: bool
+    value: float | str | None
+    threshold: float | str | None
+    message: str
+
+
+@dataclass(frozen=True)
+class Blame:
+    """The deepest failing node of a failed run."""
+
+    node: str
+    path: list[str]
+    reason: str
+    time: float
+    kind: str = ""
+    location: str = ""
+    guards: list[GuardValue] = field(default_factory=list)
+
+    def to_json(self) -> dict[str, Any]:
+        out = asdict(self)
+        out["path"] = " › ".join(self.path)
+        return out
+
+    def format(self) -> str:
+        lines = [f"FAILURE at t = {self.time:.3f} s", "  " + " › ".join(self.path), f"  reason: {self.reason}"]
+        if self.location:
+            lines.append(f"  defined at {self.location} ({self.kind})")
+        for g in self.guards:
+            lines.append(f"  guard {g.name}: {'ok' if g.ok else 'FAILED'}: {g.message or g.value}")
+        return "\n".join(lines)
+
+
+class FailureRecorder(py_trees.visitors.VisitorBase):
+    """Collects the behaviours that end each tick in FAILURE (cheap: one comparison per node)."""
+
+    def __init__(self) -> None:
+        super().__init__(full=False)
+        self.failed: set[int] = set()
+
+    def initialise(self) -> None:
+        self.failed = set()
+
+    def run(self, behaviour: Behaviour) -> None:
+        if behaviour.status == Status.FAILURE:
+            self.failed.add(id(behaviour))
+
+
+def node_path(root: Behaviour, target: Behaviour) -> list[str]:
+    """Names from ``root`` down to ``target``."""
+    chain = []
+    node: Behaviour | None = target
+    while node is not None:
+        chain.append(node.name)
+        if node is root:
+            break
+        node = node.parent
+    return list(reversed(chain))
+
+
+def _guard_values(behaviour: Behaviour) -> list[GuardValue]:
+    last = getattr(behaviour, "last", None)
+    if last is None:
+        return []
+    pairs = last if isinstance(last, list) else [(getattr(behaviour, "guard").name, last)]
+    return [GuardValue(name, r.ok, r.value, r.threshold, r.message) for name, r in pairs]
+
+
+def blame(root: Behaviour, recorder: FailureRecorder, time: float) -> Blame:
+    """Walk down from ``root`` along children that failed in the last tick."""
+    node = root
+    while True:
+        failed = [c for c in node.children if id(c) in recorder.failed and c.status == Status.FAILURE]
+        if not failed:
+            break
+        node = failed[-1]
+    spec = getattr(node, "tactree_spec", None)
+    guards: list[GuardValue] = []
+    for candidate in (node, *node.children):
+        guards.extend(_guard_values(candidate))
+    return Blame(
+        node=node.name,
+        path=node_path(root, node),
+        reason=node.feedback_message or "failed",
+        time=time,
+        kind=f"{spec.kind} {spec.target}".strip() if spec is not None else type(node).__name__,
+        location=str(spec.loc) if spec is not None else "",
+        guards=guards,
+    )

@@ -1,0 +1,109 @@
+"""Leaf behaviours for conditions and planners.
+
+A condition node evaluates its guard every tick it is ticked (SUCCESS or
+FAILURE, never RUNNING). A planner node submits its computation to a worker
+thread in ``initialise``, polls it in ``update`` without blocking, and writes
+the result to its ``out:`` blackboard key under ``/tactree``.
+"""
+
+from __future__ import annotations
+
+import concurrent.futures
+from typing import Any
+
+import py_trees
+
+from tactree.context import BLACKBOARD_NAMESPACE, RunContext
+from tactree.errors import failure_reason
+from tactree.registry import GuardResult, PlannerInfo
+from tactree.trees.binding import ParamsBinding
+from tactree.trees.guard import Guard
+
+__all__ = ["ConditionBehaviour", "PlannerBehaviour", "planner_pool"]
+
+Status = py_trees.common.Status
+_POOL: concurrent.futures.ThreadPoolExecutor | None = None
+
+
+def planner_pool() -> concurrent.futures.ThreadPoolExecutor:
+    """The worker threads planners compute in (created on first use)."""
+    global _POOL
+    if _POOL is None:
+        _POOL = concurrent.futures.ThreadPoolExecutor(max_workers=2, thread_name_prefix="tactree-planner")
+    return _POOL
+
+
+def _reader(behaviour: py_trees.behaviour.Behaviour, binding: ParamsBinding) -> Any:
+    if not binding.refs:
+        return None
+    client = behaviour.attach_blackboard_client(name=f"{behaviour.name}.params", namespace=BLACKBOARD_NAMESPACE)
+    for key in binding.refs.values():
+        client.register_key(key, access=py_trees.common.Access.READ)
+    return client
+
+
+class ConditionBehaviour(py_trees.behaviour.Behaviour):
+    """``condition: NAME`` as a tree node."""
+
+    def __init__(self, name: str, guard: Guard, ctx: RunContext) -> None:
+        super().__init__(name)
+        self.guard = guard
+        self.ctx = ctx
+        self.last: GuardResult | None = None
+        self._board = _reader(self, guard.binding)
+
+    def update(self) -> Status:
+        read = self._board.get if self._board is not None else dict().__getitem__
+        self.last = self.guard.check(self.ctx, read)
+        self.feedback_message = self.last.describe(self.guard.name)
+        return Status.SUCCESS if self.last.ok else Status.FAILURE
+
+
+class PlannerBehaviour(py_trees.behaviour.Behaviour):
+    """``planner: NAME`` with ``out: key`` as a tree node."""
+
+    def __init__(self, name: str, info: PlannerInfo, binding: ParamsBinding, ctx: RunContext, out: str | None) -> None:
+        super().__init__(name)
+        self.info = info
+        self.binding = binding
+        self.ctx = ctx
+        self.out = out
+        self._future: concurrent.futures.Future[Any] | None = None
+        self._error: str | None = None
+        self._board = _reader(self, binding)
+        self._writer = None
+        if out:
+            self._writer = self.attach_blackboard_client(name=f"{name}.out", namespace=BLACKBOARD_NAMESPACE)
+            self._writer.register_key(out, access=py_trees.common.Access.WRITE)
+
+    def initialise(self) -> None:
+        self._error = None
+        try:
+            read = self._board.get if self._board is not None else dict().__getitem__
+            params = self.binding.resolve(read)
+            self._future = planner_pool().submit(self.info.compute, params, self.ctx)
+            self.feedback_message = "computing"
+        except Exception as exc:
+            self._future = None
+            self._error = failure_reason(exc)
+
+    def update(self) -> Status:
+        if self._error is not None or self._future is None:
+            self.feedback_message = self._error or "planner did not start"
+            return Status.FAILURE
+        if not self._future.done():
+            return Status.RUNNING
+        exc = self._future.exception()
+        if exc is not None:
+            self.feedback_message = failure_reason(exc)
+            return Status.FAILURE
+        result = self._future.result()
+        if self._writer is not None and self.out:
+            self._writer.set(self.out, result)
+        self.feedback_message = f"{self.out} ← {result!r}"[:200] if self.out else "done"
+        return Status.SUCCESS
+
+    def terminate(self, new_status: Status) -> None:
+        if self._future is not None and not self._future.done():
+            self._future.cancel()
+        self._future = None

@@ -1,0 +1,117 @@
+"""The tick loop: tick, step the world, repeat; stop and halt cleanly.
+
+In simulation (``realtime=False``) each tick advances the backend by one
+period ``1 / rate`` of simulated time, as fast as the CPU allows, so a run is
+deterministic. On a real cell (``realtime=True``) ticks are paced by wall
+time. However the run ends — SUCCESS, FAILURE, the time limit, Ctrl-C or an
+error — the tree is halted (every running node's ``terminate`` stops what it
+started) and then every actuator is stopped.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any, Literal
+
+import py_trees
+
+from tactree.backend import Backend
+from tactree.trees.blame import Blame, FailureRecorder, blame, node_path
+
+__all__ = ["RunResult", "run_tree"]
+
+Status = py_trees.common.Status
+Outcome = Literal["SUCCESS", "FAILURE"]
+
+
+@dataclass
+class RunResult:
+    """What a run produced; :meth:`to_json` is the ``--json`` file of ``tactree run``."""
+
+    status: Outcome
+    sim_time: float
+    wall_time: float
+    ticks: int
+    failure: Blame | None
+    stopped_by: str
+    commands_left_after_halt: int
+    seed: int | None = None
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "status": self.status,
+            "sim_time": self.sim_time,
+            "wall_time": self.wall_time,
+            "ticks": self.ticks,
+            "failure": self.failure.to_json() if self.failure else None,
+            "stopped_by": self.stopped_by,
+            "commands_left_after_halt": self.commands_left_after_halt,
+            "seed": self.seed,
+        }
+
+
+def run_tree(
+    root: py_trees.behaviour.Behaviour,
+    backend: Backend,
+    rate: float = 50.0,
+    max_time: float | None = None,
+    realtime: bool = False,
+    on_tick: Callable[[py_trees.behaviour.Behaviour, int], None] | None = None,
+    seed: int | None = None,
+) -> RunResult:
+    """Tick ``root`` at ``rate`` [Hz] until it ends or ``max_time`` [s] of run time passes."""
+    if rate <= 0:
+        raise ValueError("tick rate must be positive")
+    period = 1.0 / rate
+    recorder = FailureRecorder()
+    tree = py_trees.trees.BehaviourTree(root)
+    tree.visitors.append(recorder)
+    tree.setup(timeout=15.0)
+    start_wall = time.perf_counter()
+    ticks = 0
+    stopped_by = "tree"
+    forced_reason: str | None = None
+    try:
+        while True:
+            tree.tick()
+            ticks += 1
+            if on_tick is not None:
+                on_tick(root, ticks)
+            if root.status in (Status.SUCCESS, Status.FAILURE):
+                break
+            if max_time is not None and backend.clock.now() + period > max_time + 1e-9:
+                stopped_by, forced_reason = "time limit", f"run time limit of {max_time:g} s reached"
+                break
+            backend.step(period)
+            if realtime:
+                lag = start_wall + ticks * period - time.perf_counter()
+                if lag > 0:
+                    time.sleep(lag)
+    except KeyboardInterrupt:
+        stopped_by, forced_reason = "interrupt", "interrupted (Ctrl-C)"
+    finally:
+        final = root.status
+        sim_time = backend.clock.now()
+        tip = root.tip() or root
+        if final == Status.RUNNING or forced_reason is not None:
+            root.stop(Status.INVALID)
+        left = len(backend.active_commands())
+        backend.stop_all()
+    ok = final == Status.SUCCESS and forced_reason is None
+    failure: Blame | None = None
+    if forced_reason is not None:
+        failure = Blame(tip.name, node_path(root, tip), forced_reason, sim_time, kind="run")
+    elif not ok:
+        failure = blame(root, recorder, sim_time)
+    return RunResult(
+        status="SUCCESS" if ok else "FAILURE",
+        sim_time=sim_time,
+        wall_time=time.perf_counter() - start_wall,
+        ticks=ticks,
+        failure=failure,
+        stopped_by=stopped_by,
+        commands_left_after_halt=left,
+        seed=seed,
+    )
