@@ -139,6 +139,8 @@ class DryrunArm(_Device):
 class DryrunGripper(_Device):
     REST_VOLTAGE = 0.2
     """Voltage of an unloaded taxel [V]."""
+    HELD_WIDTH = 0.002
+    """Where closing fingers stop when the proximity sensor sees something between them [m]."""
 
     def __init__(self, world: DryrunBackend, name: str, arm: DryrunArm) -> None:
         super().__init__(world, name)
@@ -156,7 +158,9 @@ class DryrunGripper(_Device):
             self._command.cancel()
         cmd = self._start("move", width=width, max_force=max_force)
         self._command = cmd if cmd.status is CommandStatus.RUNNING else None
-        self._target, self._speed = float(width), max(float(speed), 1e-6)
+        holding = width < self.HELD_WIDTH and self.proximity() is not None
+        self._target = self.HELD_WIDTH if holding else float(width)
+        self._speed = max(float(speed), 1e-6)
         return cmd
 
     def step(self, dt: float) -> None:
@@ -180,14 +184,13 @@ class DryrunGripper(_Device):
             sigma = TAXEL_PITCH
             d2 = (coords[..., 0] - 4.0 * shift) ** 2 + coords[..., 1] ** 2
             v = v + 2.0 * np.exp(-d2 / (2 * sigma**2))
-        for fault in self.world._active_signals("tactile_dead", self.name):
+        if self.world._active_signals("tactile_dead", self.name):
             v[:] = 0.0
         return v
 
     def proximity(self) -> float | None:
-        for fault in self.world._active_signals("proximity", self.name):
-            return fault.value
-        return self.world.NOMINAL_PROXIMITY
+        overrides = self.world._active_signals("proximity", self.name)
+        return overrides[0].value if overrides else self.world.NOMINAL_PROXIMITY
 
     def stop(self) -> None:
         if self._command is not None:

@@ -25,6 +25,7 @@ class GraspWiresParams(MotionParams):
     wires: Annotated[int, Field(ge=1, le=64, description="number of wires n to grasp (Eq. 3.5)")]
     proximity: bool = Field(False, description="check with the proximity sensor that wires are between the fingers")
     max_distance: Annotated[LengthMM, Field(gt=0, description="proximity reading that counts as a wire (bare mm)")] = 10e-3
+    height: Length | None = Field(None, description="grasp coordinate P_g; computed with Eq. 3.5 when not given")
     standoff: Annotated[Length, Field(ge=0, le=0.2, description="distance from the holder along the wires")] = 0.03
     grip_force: GripForce = 10.0
     arm: ArmName = "left"
@@ -47,7 +48,7 @@ class GraspWires(SkillBehaviour):
         if p.wires > branch.wires:
             self.fail(f"branch `{p.pick_from}` has {branch.wires} wires, cannot grasp {p.wires}")
         conn = cell.connector(p.pick_from)
-        z = grasp_coordinate(conn.length, conn.first_wire_offset, conn.pitch, p.wires)
+        z = p.height if p.height is not None else grasp_coordinate(conn.length, conn.first_wire_offset, conn.pitch, p.wires)
         target = cell.holder_for(p.pick_from).pose.pose().offset((p.standoff, 0.0, z))
         yield from set_gripper(gripper, 0.03)
         yield from approach(arm, target, p.approach_height, p.speed)

@@ -49,6 +49,7 @@ class NodeSpec:
     loc: Location
     path: str
     target: str = ""
+    target_loc: Location | None = None
     name: str | None = None
     children: list[NodeSpec] = field(default_factory=list)
     memory: bool = True
@@ -69,6 +70,11 @@ class NodeSpec:
     binding: ParamsBinding | None = None
 
     DECORATORS = ("retry", "timeout", "repeat", "invert", "pre", "hold", "post")
+
+    @property
+    def where(self) -> Location:
+        """Position of the node's kind value (``skill: NAME`` → NAME), else of the node."""
+        return self.target_loc or self.loc
 
     def label(self) -> str:
         """The node's display name: its ``name:`` or its kind and target."""

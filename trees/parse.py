@@ -58,7 +58,12 @@ def _kind_of(node: Located, path: str, diags: Diagnostics) -> str | None:
 
 
 def parse_node(node: Located, path: str, diags: Diagnostics) -> NodeSpec | None:
-    """Parse one tree node (and its children); problems go to ``diags``."""
+    """Parse one tree node (and its children); problems go to ``diags``.
+
+    A node with bad fields is still returned (those fields at their defaults)
+    so later stages can report their own problems too; ``None`` means the
+    node could not be read at all.
+    """
     if not node.is_map:
         diags.error(node.loc, path, "expected a node (a mapping such as `skill: NAME`)")
         return None
@@ -70,37 +75,37 @@ def parse_node(node: Located, path: str, diags: Diagnostics) -> NodeSpec | None:
     spec = NodeSpec(kind=kind, loc=node.loc, path=path)  # type: ignore[arg-type]
     kind_value = node.value[kind]
     kind_path = field_path(path, kind)
-    ok = _parse_common(node, spec, path, diags)
+    _parse_common(node, spec, path, diags)
     if kind in COMPOSITES:
-        ok &= _parse_children(kind_value, spec, kind_path, diags)
-        ok &= _check_keys(node, path, diags, _ALLOWED[kind])
+        _parse_children(kind_value, spec, kind_path, diags)
+        _check_keys(node, path, diags, _ALLOWED[kind])
         if "memory" in node.value:
             memory = node.value["memory"]
-            if not isinstance(memory.value, bool):
-                diags.error(memory.loc, field_path(path, "memory"), "`memory` must be true or false")
-                ok = False
-            else:
+            if isinstance(memory.value, bool):
                 spec.memory = memory.value
+            else:
+                diags.error(memory.loc, field_path(path, "memory"), "`memory` must be true or false")
         if "policy" in node.value:
-            ok &= _parse_policy(node.value["policy"], spec, field_path(path, "policy"), diags)
-        return spec if ok else None
+            _parse_policy(node.value["policy"], spec, field_path(path, "policy"), diags)
+        return spec
 
     if not isinstance(kind_value.value, str) or not kind_value.value:
         what = "a file path" if kind == "include" else "a name"
         diags.error(kind_value.loc, kind_path, f"`{kind}` needs {what}")
         return None
     spec.target = kind_value.value
+    spec.target_loc = kind_value.loc
     if kind in LEAVES:
-        ok &= _parse_leaf_params(node, spec, path, diags, kind)
+        _parse_leaf_params(node, spec, path, diags, kind)
     else:
-        ok &= _check_keys(node, path, diags, _ALLOWED[kind])
+        _check_keys(node, path, diags, _ALLOWED[kind])
         if "with" in node.value:
             args = node.value["with"]
-            if not args.is_map:
+            if args.is_map:
+                spec.params = args
+            else:
                 diags.error(args.loc, field_path(path, "with"), "`with` must be a mapping of parameter values")
-                ok = False
-            spec.params = args
-    return spec if ok else None
+    return spec
 
 
 def _parse_operation(node: Located, path: str, diags: Diagnostics) -> NodeSpec | None:
@@ -111,27 +116,26 @@ def _parse_operation(node: Located, path: str, diags: Diagnostics) -> NodeSpec |
         known = ", ".join(OPERATION_TYPES)
         diags.error(code.loc, type_path, f"unknown operation type `{shown}` (known: {known})" + did_you_mean(str(shown), OPERATION_TYPES))
         return None
-    spec = NodeSpec(kind="skill", loc=node.loc, path=path, target=OPERATION_TYPES[code.value], operation=code.value)
-    ok = _parse_common(node, spec, path, diags)
-    ok &= _parse_leaf_params(node, spec, path, diags, "type")
-    return spec if ok else None
+    spec = NodeSpec(kind="skill", loc=node.loc, path=path, target=OPERATION_TYPES[code.value], operation=code.value, target_loc=code.loc)
+    _parse_common(node, spec, path, diags)
+    _parse_leaf_params(node, spec, path, diags, "type")
+    return spec
 
 
-def _parse_leaf_params(node: Located, spec: NodeSpec, path: str, diags: Diagnostics, kind: str) -> bool:
+def _parse_leaf_params(node: Located, spec: NodeSpec, path: str, diags: Diagnostics, kind: str) -> None:
+    """Read a leaf's params (inline keys or a ``params:`` block); unreadable params stay ``None``."""
     reserved = {kind, *_COMMON_KEYS, *_ALLOWED.get(kind, ())}
     inline = {k: v for k, v in node.value.items() if k not in reserved}
-    ok = True
     if "params" in node.value:
         block = node.value["params"]
         if not block.is_map:
             diags.error(block.loc, field_path(path, "params"), "`params` must be a mapping")
-            return False
-        if inline:
+        elif inline:
             first = next(iter(inline))
             diags.error(node.key_loc(first), field_path(path, first), "give params either inline or under `params:`, not both")
-            return False
-        spec.params = block
-        spec.params_path = field_path(path, "params")
+        else:
+            spec.params = block
+            spec.params_path = field_path(path, "params")
     else:
         spec.params = Located(inline, node.loc, {k: node.key_loc(k) for k in inline})
         spec.params_path = path
@@ -139,56 +143,41 @@ def _parse_leaf_params(node: Located, spec: NodeSpec, path: str, diags: Diagnost
         out = node.value["out"]
         if not (isinstance(out.value, str) and out.value.isidentifier()):
             diags.error(out.loc, field_path(path, "out"), "`out` must be a blackboard key (a plain identifier)")
-            ok = False
         else:
             spec.out = out.value
-    return ok
 
 
-def _check_keys(node: Located, path: str, diags: Diagnostics, extra: set[str]) -> bool:
+def _check_keys(node: Located, path: str, diags: Diagnostics, extra: set[str]) -> None:
     allowed = {*_COMMON_KEYS, *extra, *(k for k in KIND_KEYS if k in node.value)}
-    ok = True
     for key in node.value:
         if key not in allowed:
             diags.error(node.key_loc(key), field_path(path, key), f"unknown key `{key}`" + did_you_mean(key, allowed))
-            ok = False
-    return ok
 
 
-def _parse_children(value: Located, spec: NodeSpec, path: str, diags: Diagnostics) -> bool:
+def _parse_children(value: Located, spec: NodeSpec, path: str, diags: Diagnostics) -> None:
     if not value.is_seq or not value.value:
         diags.error(value.loc, path, f"`{spec.kind}` needs a non-empty list of child nodes")
-        return False
-    ok = True
+        return
     for i, child in enumerate(value.value):
         parsed = parse_node(child, field_path(path, i), diags)
-        if parsed is None:
-            ok = False
-        else:
+        if parsed is not None:
             spec.children.append(parsed)
-    return ok
 
 
-def _parse_policy(value: Located, spec: NodeSpec, path: str, diags: Diagnostics) -> bool:
+def _parse_policy(value: Located, spec: NodeSpec, path: str, diags: Diagnostics) -> None:
     v = value.value
-    if v in ("all", "one"):
+    if v in ("all", "one") or (isinstance(v, int) and not isinstance(v, bool) and v >= 1):
         spec.policy = v
-        return True
-    if isinstance(v, int) and not isinstance(v, bool) and v >= 1:
-        spec.policy = v
-        return True
-    diags.error(value.loc, path, "`policy` must be `all`, `one` or a number of children N ≥ 1")
-    return False
+    else:
+        diags.error(value.loc, path, "`policy` must be `all`, `one` or a number of children N ≥ 1")
 
 
-def _parse_common(node: Located, spec: NodeSpec, path: str, diags: Diagnostics) -> bool:
-    ok = True
+def _parse_common(node: Located, spec: NodeSpec, path: str, diags: Diagnostics) -> None:
     values = node.value
     if "name" in values:
         name = values["name"]
         if not isinstance(name.value, str) or not name.value.strip():
             diags.error(name.loc, field_path(path, "name"), "`name` must be a non-empty string")
-            ok = False
         else:
             spec.name = name.value
     for key, low in (("retry", 0), ("repeat", 1)):
@@ -196,7 +185,6 @@ def _parse_common(node: Located, spec: NodeSpec, path: str, diags: Diagnostics) 
             v = values[key]
             if isinstance(v.value, bool) or not isinstance(v.value, int) or not (low <= v.value <= 1_000_000):
                 diags.error(v.loc, field_path(path, key), f"`{key}` must be a whole number from {low} to 1000000")
-                ok = False
             else:
                 setattr(spec, key, v.value)
     if "timeout" in values:
@@ -208,22 +196,17 @@ def _parse_common(node: Located, spec: NodeSpec, path: str, diags: Diagnostics) 
             spec.timeout = seconds
         except ValueError as exc:
             diags.error(v.loc, field_path(path, "timeout"), str(exc))
-            ok = False
     if "invert" in values:
         v = values["invert"]
         if not isinstance(v.value, bool):
             diags.error(v.loc, field_path(path, "invert"), "`invert` must be true or false")
-            ok = False
         else:
             spec.invert = v.value
     for key in ("pre", "hold", "post"):
         if key in values:
             guards = _parse_guards(values[key], field_path(path, key), diags)
-            if guards is None:
-                ok = False
-            else:
+            if guards is not None:
                 setattr(spec, key, guards)
-    return ok
 
 
 def _parse_guards(value: Located, path: str, diags: Diagnostics) -> list[GuardSpec] | None:

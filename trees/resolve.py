@@ -223,10 +223,8 @@ class _Expander:
             return self._use(node, doc, scope, stack)
         if node.kind == "include":
             return self._include(node, doc, stack)
-        children = [self.expand(c, doc, scope, stack) for c in node.children]
-        if any(c is None for c in children):
-            return None
-        node.children = children  # type: ignore[assignment]
+        expanded = (self.expand(c, doc, scope, stack) for c in node.children)
+        node.children = [c for c in expanded if c is not None]
         return node
 
     def _args(self, node: NodeSpec, declared: dict[str, Located | None], what: str) -> dict[str, Located] | None:
@@ -251,11 +249,11 @@ class _Expander:
     def _use(self, node: NodeSpec, doc: Document, scope: dict[str, Located], stack: tuple[str, ...]) -> NodeSpec | None:
         sub = doc.subtrees.get(node.target)
         if sub is None:
-            self.diags.error(node.loc, field_path(node.path, "use"), f"unknown subtree `{node.target}`" + did_you_mean(node.target, doc.subtrees))
+            self.diags.error(node.where, field_path(node.path, "use"), f"unknown subtree `{node.target}`" + did_you_mean(node.target, doc.subtrees))
             return None
         key = f"{sub.file}::{sub.name}"
         if key in stack:
-            self.diags.error(node.loc, field_path(node.path, "use"), f"subtree `{sub.name}` uses itself (recursion is not allowed)")
+            self.diags.error(node.where, field_path(node.path, "use"), f"subtree `{sub.name}` uses itself (recursion is not allowed)")
             return None
         args = self._args(node, sub.params, f"subtree `{sub.name}`")
         if args is None:
@@ -265,7 +263,7 @@ class _Expander:
         return _graft(node, body, f"use {sub.name}", self.diags)
 
     def _include(self, node: NodeSpec, doc: Document, stack: tuple[str, ...]) -> NodeSpec | None:
-        item = Located(node.target, node.loc)
+        item = Located(node.target, node.where)
         target = _include_path(item, doc.path, self.root, field_path(node.path, "include"), self.diags, ())
         if target is None:
             return None
@@ -307,6 +305,7 @@ def _graft(site: NodeSpec, body: NodeSpec | None, origin: str, diags: Diagnostic
 def resolve_tree(doc: Document, root: Path, diags: Diagnostics) -> NodeSpec | None:
     """Expand ``doc``'s tree: substitute vars, expand subtrees and includes."""
     if doc.tree is None:
-        diags.error(Location(doc.file, 1, 1), "tree", "the spec has no `tree:`")
+        hint = " (a file of only `subtrees:` is a library: it is checked where a spec includes and uses it)" if doc.subtrees else ""
+        diags.error(Location(doc.file, 1, 1), "tree", "the spec has no `tree:`" + hint)
         return None
     return _Expander(root, diags).instantiate(doc.tree, doc, dict(doc.vars), "tree", ())

@@ -54,8 +54,8 @@ class _Checker:
                 key = "skill" if node.operation else node.kind
                 hint = did_you_mean(node.target, self.registry.names(node.kind))  # type: ignore[arg-type]
                 where = f"operation `{node.operation}` → " if node.operation else ""
-                self.diags.error(node.loc, field_path(node.path, key), f"{where}unknown {node.kind} `{node.target}`{hint}")
-            else:
+                self.diags.error(node.where, field_path(node.path, key), f"{where}unknown {node.kind} `{node.target}`{hint}")
+            elif node.params is not None:  # unreadable params were reported by the parser
                 node.info = info
                 node.binding = self.binding(info.params, node.params, node.params_path or node.path, node.loc)
         defaults = node.info if isinstance(node.info, SkillInfo) else None
