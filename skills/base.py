@@ -2,7 +2,8 @@
 
 A skill writes :meth:`SkillBehaviour.program` as a generator. It *yields* a
 :class:`~tactree.backend.Command` to wait until that command completes (a
-failed command fails the skill), yields ``None`` to wait one tick, returns a
+failed command fails the skill), yields :meth:`SkillBehaviour.sleep` to wait
+for a while of run time, yields ``None`` to wait one tick, returns a
 short message to succeed, and raises :class:`~tactree.errors.SkillFailure` to
 fail with a reason. The py_trees lifecycle maps onto it (py_trees'
 ``demos/action.py`` contract): ``initialise`` binds params and starts the
@@ -26,10 +27,19 @@ from tactree.errors import SkillFailure, failure_reason
 from tactree.registry import GuardRef, SkillInfo
 from tactree.trees.binding import ParamsBinding
 
-__all__ = ["Program", "SkillBehaviour", "skill"]
+__all__ = ["Program", "SkillBehaviour", "Until", "skill"]
 
-Program = Generator["Command | None", None, "str | None"]
+Program = Generator["Command | Until | None", None, "str | None"]
 Status = py_trees.common.Status
+
+
+class Until:
+    """Yielded by a program to sleep until run time ``deadline`` [s] without being resumed each tick."""
+
+    __slots__ = ("deadline",)
+
+    def __init__(self, deadline: float) -> None:
+        self.deadline = deadline
 
 
 class SkillBehaviour(py_trees.behaviour.Behaviour):
@@ -44,6 +54,7 @@ class SkillBehaviour(py_trees.behaviour.Behaviour):
         self.params: Any = binding.instance
         self._program: Program | None = None
         self._waiting: Command | None = None
+        self._until: float | None = None
         self._started: list[Command] = []
         self._pending_failure: str | None = None
         self._board = None
@@ -63,6 +74,7 @@ class SkillBehaviour(py_trees.behaviour.Behaviour):
     # -- py_trees lifecycle ----------------------------------------------------
     def initialise(self) -> None:
         self._waiting = None
+        self._until = None
         self._started = []
         self._pending_failure = None
         try:
@@ -85,6 +97,10 @@ class SkillBehaviour(py_trees.behaviour.Behaviour):
 
     def _advance(self) -> Status:
         program = self._program
+        if self._until is not None:
+            if self.ctx.now() < self._until - 1e-9:
+                return Status.RUNNING
+            self._until = None
         waiting = self._waiting
         if waiting is not None:
             if waiting.status is CommandStatus.RUNNING:
@@ -101,6 +117,8 @@ class SkillBehaviour(py_trees.behaviour.Behaviour):
             self._started.append(step)
             self._waiting = step
             self.feedback_message = f"{step.device}: {step.kind}"
+        elif isinstance(step, Until):
+            self._until = step.deadline
         return Status.RUNNING
 
     def terminate(self, new_status: Status) -> None:
@@ -124,12 +142,9 @@ class SkillBehaviour(py_trees.behaviour.Behaviour):
         """End the skill in FAILURE with ``reason``."""
         raise SkillFailure(reason)
 
-    def wait_for(self, seconds: float) -> Program:
-        """Wait ``seconds`` of run time without blocking."""
-        until = self.ctx.now() + seconds
-        while self.ctx.now() < until - 1e-9:
-            yield None
-        return None
+    def sleep(self, seconds: float) -> Until:
+        """A step to yield: wait ``seconds`` of run time without blocking."""
+        return Until(self.ctx.now() + seconds)
 
 
 def _guards(items: Sequence[str | tuple[str, Mapping[str, Any]]]) -> tuple[GuardRef, ...]:

@@ -22,5 +22,5 @@ class Wait(SkillBehaviour):
     params: WaitParams
 
     def program(self) -> Program:
-        yield from self.wait_for(self.params.duration)
+        yield self.sleep(self.params.duration)
         return f"waited {self.params.duration:g} s"

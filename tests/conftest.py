@@ -17,11 +17,9 @@ FIXTURES = Path(__file__).resolve().parent / "fixtures"
 @pytest.fixture(autouse=True)
 def clean_blackboard() -> Iterator[None]:
     """py_trees' blackboard is process-global: start and end every test with it empty."""
-    py_trees.blackboard.Blackboard.enable_activity_stream(maximum_size=0)
     py_trees.blackboard.Blackboard.clear()
     yield
     py_trees.blackboard.Blackboard.clear()
-    py_trees.blackboard.Blackboard.disable_activity_stream()
 
 
 @pytest.fixture

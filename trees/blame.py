@@ -1,9 +1,10 @@
 """Failure reports ("blame"): which node failed, why, with which guard values, when.
 
-A :class:`FailureRecorder` visitor notes every node that ends a tick in
-FAILURE. When a run fails, :func:`blame` follows the chain from the root
-down through the children that failed in the final tick to the deepest one:
-that node's feedback message is the reason.
+When a run fails, :func:`blame` follows the chain of failures from the root
+down: a composite keeps the child that decided its outcome as
+``current_child`` and a decorator has one child, so the walk needs no
+per-tick bookkeeping (nothing is added to the tick loop). The deepest failed
+node's feedback message is the reason.
 """
 
 from __future__ import annotations
@@ -13,7 +14,7 @@ from typing import Any
 
 import py_trees
 
-__all__ = ["GuardValue", "Blame", "FailureRecorder", "blame", "node_path"]
+__all__ = ["GuardValue", "Blame", "blame", "node_path"]
 
 Status = py_trees.common.Status
 Behaviour = py_trees.behaviour.Behaviour
@@ -56,21 +57,6 @@ class Blame:
         return "\n".join(lines)
 
 
-class FailureRecorder(py_trees.visitors.VisitorBase):
-    """Collects the behaviours that end each tick in FAILURE (cheap: one comparison per node)."""
-
-    def __init__(self) -> None:
-        super().__init__(full=False)
-        self.failed: set[int] = set()
-
-    def initialise(self) -> None:
-        self.failed = set()
-
-    def run(self, behaviour: Behaviour) -> None:
-        if behaviour.status == Status.FAILURE:
-            self.failed.add(id(behaviour))
-
-
 def node_path(root: Behaviour, target: Behaviour) -> list[str]:
     """Names from ``root`` down to ``target``."""
     chain = []
@@ -91,14 +77,19 @@ def _guard_values(behaviour: Behaviour) -> list[GuardValue]:
     return [GuardValue(name, r.ok, r.value, r.threshold, r.message) for name, r in pairs]
 
 
-def blame(root: Behaviour, recorder: FailureRecorder, time: float) -> Blame:
-    """Walk down from ``root`` along children that failed in the last tick."""
+def _failed_child(node: Behaviour) -> Behaviour | None:
+    if isinstance(node, py_trees.decorators.Decorator):
+        child = node.decorated
+    else:
+        child = getattr(node, "current_child", None)
+    return child if child is not None and child.status == Status.FAILURE else None
+
+
+def blame(root: Behaviour, time: float) -> Blame:
+    """Walk down from a failed ``root`` along the children that decided each failure."""
     node = root
-    while True:
-        failed = [c for c in node.children if id(c) in recorder.failed and c.status == Status.FAILURE]
-        if not failed:
-            break
-        node = failed[-1]
+    while (child := _failed_child(node)) is not None:
+        node = child
     spec = getattr(node, "tactree_spec", None)
     guards: list[GuardValue] = []
     for candidate in (node, *node.children):

@@ -24,7 +24,7 @@ class Guard:
 
     def check(self, ctx: RunContext, read: Callable[[str], Any]) -> GuardResult:
         try:
-            params = self.binding.resolve(read)
+            params = self.binding.instance if self.binding.instance is not None else self.binding.resolve(read)
             return self.info.evaluate(params, ctx)
         except Exception as exc:  # a sensor error or a bad blackboard value fails the guard
             return GuardResult(False, message=failure_reason(exc))

@@ -33,6 +33,10 @@ def planner_pool() -> concurrent.futures.ThreadPoolExecutor:
     return _POOL
 
 
+def _no_keys(key: str) -> Any:
+    raise KeyError(key)
+
+
 def _reader(behaviour: py_trees.behaviour.Behaviour, binding: ParamsBinding) -> Any:
     if not binding.refs:
         return None
@@ -50,12 +54,12 @@ class ConditionBehaviour(py_trees.behaviour.Behaviour):
         self.guard = guard
         self.ctx = ctx
         self.last: GuardResult | None = None
-        self._board = _reader(self, guard.binding)
+        board = _reader(self, guard.binding)
+        self._read = board.get if board is not None else _no_keys
 
     def update(self) -> Status:
-        read = self._board.get if self._board is not None else dict().__getitem__
-        self.last = self.guard.check(self.ctx, read)
-        self.feedback_message = self.last.describe(self.guard.name)
+        self.last = self.guard.check(self.ctx, self._read)
+        self.feedback_message = self.last.message
         return Status.SUCCESS if self.last.ok else Status.FAILURE
 
 
@@ -79,7 +83,7 @@ class PlannerBehaviour(py_trees.behaviour.Behaviour):
     def initialise(self) -> None:
         self._error = None
         try:
-            read = self._board.get if self._board is not None else dict().__getitem__
+            read = self._board.get if self._board is not None else _no_keys
             params = self.binding.resolve(read)
             self._future = planner_pool().submit(self.info.compute, params, self.ctx)
             self.feedback_message = "computing"

@@ -18,7 +18,7 @@ from typing import Any, Literal
 import py_trees
 
 from tactree.backend import Backend
-from tactree.trees.blame import Blame, FailureRecorder, blame, node_path
+from tactree.trees.blame import Blame, blame, node_path
 
 __all__ = ["RunResult", "run_tree"]
 
@@ -65,9 +65,7 @@ def run_tree(
     if rate <= 0:
         raise ValueError("tick rate must be positive")
     period = 1.0 / rate
-    recorder = FailureRecorder()
     tree = py_trees.trees.BehaviourTree(root)
-    tree.visitors.append(recorder)
     tree.setup(timeout=15.0)
     start_wall = time.perf_counter()
     ticks = 0
@@ -104,7 +102,7 @@ def run_tree(
     if forced_reason is not None:
         failure = Blame(tip.name, node_path(root, tip), forced_reason, sim_time, kind="run")
     elif not ok:
-        failure = blame(root, recorder, sim_time)
+        failure = blame(root, sim_time)
     return RunResult(
         status="SUCCESS" if ok else "FAILURE",
         sim_time=sim_time,
