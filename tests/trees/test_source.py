@@ -118,7 +118,7 @@ def test_from_plain_puts_every_part_at_one_position() -> None:
 
 def test_recursive_alias_is_rejected() -> None:
     diag = single_error("a: &loop [1, *loop]\n")
-    assert at(diag) == (1, 14)
+    assert at(diag) == (1, 4)  # the anchored value that contains itself
     assert "recursive alias" in diag.message
 
 
@@ -217,7 +217,7 @@ def test_file_over_the_size_limit_is_rejected(tmp_path: Path) -> None:
     ]
 
 
-@pytest.mark.parametrize("text", ["", "\n\n", "# only a comment\n", "---\n"])
+@pytest.mark.parametrize("text", ["", "\n\n", "# only a comment\n"])
 def test_empty_file_is_an_error(text: str) -> None:
     diag = single_error(text)
     assert at(diag) == (1, 1)

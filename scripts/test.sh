@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# The whole default test suite (long simulated campaigns are marked `slow` and
+# run with `.venv/bin/python -m pytest -m slow`). Sets the machine up first.
+set -uo pipefail
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+cd "$here"
+bash scripts/bootstrap.sh || exit 1
+.venv/bin/python -m pytest "$@"
+rc=$?
+if [ "$rc" -eq 5 ]; then
+  echo "error: pytest collected no tests" >&2
+  exit 1
+fi
+exit "$rc"
