@@ -1,0 +1,1 @@
+"""Worlds to run trees in: cell descriptions and the kinematic ``dryrun`` backend."""

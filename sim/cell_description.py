@@ -15,6 +15,7 @@ from typing import Annotated, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
+from tactree import task_specs
 from tactree.backend import Pose
 from tactree.trees.diagnostics import Diagnostics, did_you_mean
 from tactree.trees.modelcheck import validate_located
@@ -23,7 +24,7 @@ from tactree.trees.units import AngleDeg, Length
 
 __all__ = ["PoseSpec", "ConnectorType", "Branch", "Holder", "Clip", "Cell", "load_cell", "DEFAULT_CELL"]
 
-DEFAULT_CELL = Path(__file__).resolve().parent.parent / "task_specs" / "cells" / "harness_3branch.yaml"
+DEFAULT_CELL = Path(task_specs.__file__).resolve().parent / "cells" / "harness_3branch.yaml"
 """The thesis's three-branch automotive harness cell (MO6, LU11, LU10)."""
 
 

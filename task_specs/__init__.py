@@ -1,0 +1,1 @@
+"""Specs, subtree libraries and cell descriptions that ship with tactree (package data)."""

@@ -41,7 +41,7 @@ CASES = [
 
 
 def test_cases_cover_every_unit_of_every_kind() -> None:
-    covered = {(kind, unit) for kind, _, _ in CASES for unit in UNITS[kind][1] if _unit_of(_) == unit}
+    covered = {(kind, _unit_of(written)) for kind, written, _ in CASES}
     assert covered == {(kind, unit) for kind, (_, factors) in UNITS.items() for unit in factors}
 
 
