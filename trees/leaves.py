@@ -2,8 +2,9 @@
 
 A condition node evaluates its guard every tick it is ticked (SUCCESS or
 FAILURE, never RUNNING). A planner node submits its computation to a worker
-thread in ``initialise``, polls it in ``update`` without blocking, and writes
-the result to its ``out:`` blackboard key under ``/tactree``.
+thread in ``initialise`` (:mod:`~tactree.trees.workers`), polls it in
+``update`` without blocking, and writes the result to its ``out:``
+blackboard key under ``/tactree``.
 """
 
 from __future__ import annotations
@@ -17,20 +18,12 @@ from tactree.context import BLACKBOARD_NAMESPACE, RunContext
 from tactree.errors import failure_reason
 from tactree.registry import GuardResult, PlannerInfo
 from tactree.trees.binding import ParamsBinding
+from tactree.trees import workers
 from tactree.trees.guard import Guard
 
-__all__ = ["ConditionBehaviour", "PlannerBehaviour", "planner_pool"]
+__all__ = ["ConditionBehaviour", "PlannerBehaviour"]
 
 Status = py_trees.common.Status
-_POOL: concurrent.futures.ThreadPoolExecutor | None = None
-
-
-def planner_pool() -> concurrent.futures.ThreadPoolExecutor:
-    """The worker threads planners compute in (created on first use)."""
-    global _POOL
-    if _POOL is None:
-        _POOL = concurrent.futures.ThreadPoolExecutor(max_workers=2, thread_name_prefix="tactree-planner")
-    return _POOL
 
 
 def _no_keys(key: str) -> Any:
@@ -85,7 +78,7 @@ class PlannerBehaviour(py_trees.behaviour.Behaviour):
         try:
             read = self._board.get if self._board is not None else _no_keys
             params = self.binding.resolve(read)
-            self._future = planner_pool().submit(self.info.compute, params, self.ctx)
+            self._future = workers.submit(self.info.compute, params, self.ctx)
             self.feedback_message = "computing"
         except Exception as exc:
             self._future = None

@@ -65,6 +65,7 @@ class NodeSpec:
     hold: list[GuardSpec] | None = None
     post: list[GuardSpec] | None = None
     origin: str | None = None
+    key_locs: dict[str, Location] = field(default_factory=dict)
     operation: str | None = None
     info: SkillInfo | ConditionInfo | PlannerInfo | None = None
     binding: ParamsBinding | None = None

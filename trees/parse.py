@@ -113,8 +113,10 @@ def _parse_operation(node: Located, path: str, diags: Diagnostics) -> NodeSpec |
     type_path = field_path(path, "type")
     if not isinstance(code.value, str) or code.value not in OPERATION_TYPES:
         shown = code.value if isinstance(code.value, str) else repr(code.value)
-        known = ", ".join(OPERATION_TYPES)
-        diags.error(code.loc, type_path, f"unknown operation type `{shown}` (known: {known})" + did_you_mean(str(shown), OPERATION_TYPES))
+        hint = did_you_mean(str(shown), OPERATION_TYPES)
+        if not hint.startswith("; did"):
+            hint = " (known: " + ", ".join(OPERATION_TYPES) + ")"
+        diags.error(code.loc, type_path, f"unknown operation type `{shown}`{hint}")
         return None
     spec = NodeSpec(kind="skill", loc=node.loc, path=path, target=OPERATION_TYPES[code.value], operation=code.value, target_loc=code.loc)
     _parse_common(node, spec, path, diags)
@@ -174,6 +176,7 @@ def _parse_policy(value: Located, spec: NodeSpec, path: str, diags: Diagnostics)
 
 def _parse_common(node: Located, spec: NodeSpec, path: str, diags: Diagnostics) -> None:
     values = node.value
+    spec.key_locs = dict(node.key_locs)
     if "name" in values:
         name = values["name"]
         if not isinstance(name.value, str) or not name.value.strip():

@@ -117,7 +117,7 @@ def _read_subtrees(node: Located | None, doc: Document, diags: Diagnostics) -> N
             if decl.is_seq and all(isinstance(p.value, str) and _IDENT.match(p.value) for p in decl.value):
                 params = {p.value: None for p in decl.value}
             elif decl.is_map:
-                params = dict(decl.value)
+                params = {k: (None if v.value is None else v) for k, v in decl.value.items()}
             else:
                 diags.error(decl.loc, field_path(path, "params"), "`params` must be a list of names or a mapping of names to defaults")
                 continue
@@ -293,7 +293,7 @@ def _graft(site: NodeSpec, body: NodeSpec | None, origin: str, diags: Diagnostic
         if site_value in (None, False):
             continue
         if getattr(body, key) not in (None, False):
-            diags.error(site.loc, field_path(site.path, key), f"`{key}` is set both here and in the definition ({body.loc})")
+            diags.error(site.key_locs.get(key, site.loc), field_path(site.path, key), f"`{key}` is set both here and in the definition ({body.loc})")
             return None
         setattr(body, key, site_value)
     if site.name:

@@ -1,8 +1,9 @@
 """The tick loop: tick, step the world, repeat; stop and halt cleanly.
 
 In simulation (``realtime=False``) each tick advances the backend by one
-period ``1 / rate`` of simulated time, as fast as the CPU allows, so a run is
-deterministic. On a real cell (``realtime=True``) ticks are paced by wall
+period ``1 / rate`` of simulated time, as fast as the CPU allows, and waits
+for planner computations before each step (they take no simulated time), so
+a run is deterministic. On a real cell (``realtime=True``) ticks are paced by wall
 time. However the run ends — SUCCESS, FAILURE, the time limit, Ctrl-C or an
 error — the tree is halted (every running node's ``terminate`` stops what it
 started) and then every actuator is stopped.
@@ -18,6 +19,7 @@ from typing import Any, Literal
 import py_trees
 
 from tactree.backend import Backend
+from tactree.trees import workers
 from tactree.trees.blame import Blame, blame, node_path
 
 __all__ = ["RunResult", "run_tree"]
@@ -82,6 +84,8 @@ def run_tree(
             if max_time is not None and backend.clock.now() + period > max_time + 1e-9:
                 stopped_by, forced_reason = "time limit", f"run time limit of {max_time:g} s reached"
                 break
+            if not realtime:
+                workers.drain()
             backend.step(period)
             if realtime:
                 lag = start_wall + ticks * period - time.perf_counter()

@@ -167,8 +167,13 @@ def parse_yaml_text(text: str, file: str, diags: Diagnostics) -> Located | None:
         what = exc.problem or exc.context or "invalid YAML"
         diags.error(loc, "", f"YAML syntax: {what}")
         return None
+    except yaml.reader.ReaderError as exc:
+        before = text[: exc.position]
+        loc = Location(file, before.count("\n") + 1, exc.position - (before.rfind("\n") + 1) + 1)
+        diags.error(loc, "", f"YAML syntax: unacceptable character #x{exc.character:04x}: {exc.reason}")
+        return None
     except yaml.YAMLError as exc:
-        diags.error(start, "", f"YAML syntax: {exc}")
+        diags.error(start, "", "YAML syntax: " + " ".join(str(exc).split()))
         return None
     if node is None:
         diags.error(start, "", "file is empty")

@@ -49,17 +49,22 @@ def parse_quantity(value: Any, kind: str, bare: str | None = None) -> float:
     si, factors = UNITS[kind]
     bare_unit = bare or si
     accepted = ", ".join(factors)
+    a_kind = ("an " if kind[0] in "aeiou" else "a ") + kind
     if isinstance(value, bool):
-        raise ValueError(f"expected a {kind}, got a boolean")
-    if isinstance(value, (int, float)):
+        raise ValueError(f"expected {a_kind}, got a boolean")
+    if isinstance(value, int):
+        if abs(value) > 10**300:
+            raise ValueError(f"{kind} {str(value)[:12]}… is too large")
         number, unit = float(value), bare_unit
+    elif isinstance(value, float):
+        number, unit = value, bare_unit
     elif isinstance(value, str):
         match = _NUMBER_UNIT.match(value)
         if match is None:
-            raise ValueError(f"expected a {kind} such as `1.5{si}` (units: {accepted}), got `{value}`")
+            raise ValueError(f"expected {a_kind} such as `1.5{si}` (units: {accepted}), got `{value}`")
         number, unit = float(match.group(1)), match.group(2) or bare_unit
     else:
-        raise ValueError(f"expected a {kind} (units: {accepted})")
+        raise ValueError(f"expected {a_kind} (units: {accepted})")
     if unit not in factors:
         raise ValueError(f"unknown {kind} unit `{unit}`; use one of {accepted}")
     if not math.isfinite(number):

@@ -106,7 +106,7 @@ def test_annotated_types_declare_units_in_the_schema() -> None:
 @pytest.mark.parametrize("value", [True, False])
 @pytest.mark.parametrize("kind", sorted(UNITS))
 def test_booleans_are_rejected(kind: str, value: bool) -> None:
-    with pytest.raises(ValueError, match=f"expected a {kind}, got a boolean"):
+    with pytest.raises(ValueError, match=f"expected an? {kind}, got a boolean"):
         parse_quantity(value, kind)
 
 
