@@ -13,13 +13,13 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Annotated, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import BaseModel, ConfigDict, Field
 
 from tactree import task_specs
 from tactree.backend import Pose
 from tactree.trees.diagnostics import Diagnostics, did_you_mean
 from tactree.trees.modelcheck import validate_located
-from tactree.trees.source import load_yaml
+from tactree.trees.source import Located, load_yaml
 from tactree.trees.units import AngleDeg, Length
 
 __all__ = ["PoseSpec", "ConnectorType", "Branch", "Holder", "Clip", "Cell", "load_cell", "DEFAULT_CELL"]
@@ -92,21 +92,6 @@ class Cell(_Strict):
     clips: dict[str, Clip]
     source: str = ""
 
-    @model_validator(mode="after")
-    def _cross_refs(self) -> Cell:
-        for name, branch in self.branches.items():
-            if branch.connector_type not in self.connector_types:
-                raise ValueError(
-                    f"branch `{name}`: unknown connector type `{branch.connector_type}`"
-                    + did_you_mean(branch.connector_type, self.connector_types)
-                )
-        for name, holder in self.holders.items():
-            if holder.branch not in self.branches:
-                raise ValueError(
-                    f"holder `{name}`: unknown branch `{holder.branch}`" + did_you_mean(holder.branch, self.branches)
-                )
-        return self
-
     def connector(self, branch: str) -> ConnectorType:
         return self.connector_types[self.branches[branch].connector_type]
 
@@ -131,4 +116,20 @@ def load_cell(path: Path, diags: Diagnostics, shown_as: str | None = None) -> Ce
         return None
     data = node.plain()
     data.setdefault("source", str(path))
-    return validate_located(Cell, node, diags, "", data=data)
+    cell = validate_located(Cell, node, diags, "", data=data)
+    if cell is not None and not _check_references(cell, node, diags):
+        return None
+    return cell
+
+
+def _check_references(cell: Cell, node: Located, diags: Diagnostics) -> bool:
+    """Branches must name a known connector type, holders a known branch; errors at the reference."""
+    ok = True
+    refs = (("branches", "connector_type", cell.connector_types, "connector type"), ("holders", "branch", cell.branches, "branch"))
+    for section, key, known, noun in refs:
+        for name, entry in node.value[section].value.items():
+            ref = entry.value[key]
+            if ref.value not in known:
+                diags.error(ref.loc, f"{section}.{name}.{key}", f"unknown {noun} `{ref.value}`" + did_you_mean(str(ref.value), known))
+                ok = False
+    return ok

@@ -18,7 +18,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
 from tactree.backend import Command, CommandStatus, Pose, Wrench
-from tactree.perception.tactile_indicator import TAXEL_COLS, TAXEL_PITCH, TAXEL_ROWS, taxel_coordinates
+from tactree.perception.tactile_indicator import TAXEL_COLS, TAXEL_ROWS, taxel_coordinates
 from tactree.sim.cell_description import Cell
 from tactree.trees.units import Duration, Force, Length
 
@@ -93,7 +93,9 @@ class DryrunArm(_Device):
         return Pose(tuple(float(v) for v in self._p), self._rpy)  # type: ignore[arg-type]
 
     def wrench(self) -> Wrench:
-        return Wrench((0.0, 0.0, -self.world.faults.wrist_force.get(self.name, 0.0)))
+        overrides = self.world._active_signals("force", self.name)
+        force = overrides[0].value if overrides and overrides[0].value is not None else self.world.faults.wrist_force.get(self.name, 0.0)
+        return Wrench((0.0, 0.0, -force))
 
     def move_to(self, target: Pose, speed: float) -> Command:
         cmd = self._start("move_to", target=target.p_world)
@@ -178,12 +180,13 @@ class DryrunGripper(_Device):
 
     def tactile(self) -> np.ndarray:
         v = np.full((TAXEL_ROWS, TAXEL_COLS), self.REST_VOLTAGE)
-        shift = self.world._seat_depth_reached(self.arm) * self.world.TACTILE_GAIN
-        if shift > 0.0:
-            coords = taxel_coordinates()
-            sigma = TAXEL_PITCH
-            d2 = (coords[..., 0] - 4.0 * shift) ** 2 + coords[..., 1] ** 2
-            v = v + 2.0 * np.exp(-d2 / (2 * sigma**2))
+        depth = self.world._seat_depth_reached(self.arm)
+        if depth > 0.0:
+            # A pressure tilt along the pad: v_i ∝ 1 + k·x_i puts the centroid of
+            # Eq. 3.2 at k·mean(x²), so k = shift / mean(x²) gives the shift exactly.
+            x = taxel_coordinates()[..., 0]
+            shift = depth * self.world.TACTILE_GAIN
+            v = v * (1.0 + depth / 0.004) * (1.0 + shift / float(np.mean(x**2)) * x)
         if self.world._active_signals("tactile_dead", self.name):
             v[:] = 0.0
         return v

@@ -63,9 +63,8 @@ class PlaceConnector(SkillBehaviour):
         yield arm.move_to(start.offset(tuple(-axis * p.approach_height)), p.speed)
         yield arm.move_to(start, p.speed)
 
-        insertion = self.send(arm.move_linear(tuple(axis), abs(p.vel_max) or 0.01, p.max_travel))
-        yield None
         begin = np.asarray(arm.pose().p_world)
+        insertion = self.send(arm.move_linear(tuple(axis), abs(p.vel_max) or 0.01, p.max_travel))
         peak = 0.0
         while True:
             travel = float(np.linalg.norm(np.asarray(arm.pose().p_world) - begin))
