@@ -14,19 +14,21 @@ median of the repeats is reported as µs per node per tick and as a ratio.
 from __future__ import annotations
 
 import argparse
+import os
 import statistics
 import sys
 import tempfile
 import time
+from importlib import metadata
 from pathlib import Path
 
 import py_trees
 
 import tactree
 from tactree.perception.conditions import ForceBelow, force_below
+from tactree.context import RunContext
 from tactree.registry import GuardResult
 from tactree.sim.dryrun import DryrunBackend
-from tactree.context import RunContext
 from tactree.trees.runner import run_tree
 
 GUARDS_PER_SEQUENCE = 7
@@ -131,7 +133,7 @@ def main(argv: list[str] | None = None) -> int:
     print(f"{'nodes':>6} {'ticks':>6} {'py_trees µs/node/tick':>22} {'tactree µs/node/tick':>21} {'ratio':>6}")
     for count, ticks, h, t, ratio in rows:
         print(f"{count:>6} {ticks:>6} {h:>22.3f} {t:>21.3f} {ratio:>6.3f}")
-    print(f"python {sys.version.split()[0]}, py_trees {py_trees.__version__ if hasattr(py_trees, '__version__') else '?'}")
+    print(f"python {sys.version.split()[0]}, py_trees {metadata.version('py_trees')}, {os.cpu_count()} CPUs")
     return 0
 
 
