@@ -25,8 +25,8 @@ from pathlib import Path
 import py_trees
 
 import tactree
-from tactree.perception.conditions import ForceBelow, force_below
 from tactree.context import RunContext
+from tactree.perception.conditions import ForceBelow, force_below
 from tactree.registry import GuardResult
 from tactree.sim.dryrun import DryrunBackend
 from tactree.trees.runner import run_tree
@@ -42,7 +42,7 @@ def spec_text(branches: int) -> str:
     for b in range(branches):
         lines += ["    - sequence:"]
         for g in range(GUARDS_PER_SEQUENCE):
-            lines += [f"        - condition: force_below", f"          name: guard {b}.{g}", "          limit: 28N"]
+            lines += ["        - condition: force_below", f"          name: guard {b}.{g}", "          limit: 28N"]
         lines += ["        - skill: wait", f"          name: wait {b}", "          duration: 1h"]
         lines += ["      memory: false"]
     lines += ["  policy: all"]

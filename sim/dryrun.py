@@ -282,7 +282,7 @@ class DryrunBackend:
 
     def _seat_depth_reached(self, arm: DryrunArm) -> float:
         p = arm._p
-        for name, holder in self.cell.holders.items():
+        for holder in self.cell.holders.values():
             seat = np.asarray(holder.pose.xyz) + np.asarray(self.faults.holder_offsets.get(holder.branch, (0, 0, 0)))
             axis = np.asarray(holder.insertion_axis, dtype=float)
             axis /= np.linalg.norm(axis)

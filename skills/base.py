@@ -22,10 +22,10 @@ import py_trees
 from pydantic import BaseModel
 
 from tactree.backend import Command, CommandStatus
-from tactree.context import BLACKBOARD_NAMESPACE, RunContext
+from tactree.context import RunContext
 from tactree.errors import SkillFailure, failure_reason
 from tactree.registry import GuardRef, SkillInfo
-from tactree.trees.binding import ParamsBinding
+from tactree.trees.binding import ParamsBinding, blackboard_reader
 
 __all__ = ["Program", "SkillBehaviour", "Until", "skill"]
 
@@ -57,11 +57,7 @@ class SkillBehaviour(py_trees.behaviour.Behaviour):
         self._until: float | None = None
         self._started: list[Command] = []
         self._pending_failure: str | None = None
-        self._board = None
-        if binding.refs:
-            self._board = self.attach_blackboard_client(name=f"{name}.params", namespace=BLACKBOARD_NAMESPACE)
-            for key in binding.refs.values():
-                self._board.register_key(key, access=py_trees.common.Access.READ)
+        self._read = blackboard_reader(self, binding.refs.values())
 
     # -- what subclasses write -------------------------------------------------
     @abc.abstractmethod
@@ -78,8 +74,7 @@ class SkillBehaviour(py_trees.behaviour.Behaviour):
         self._started = []
         self._pending_failure = None
         try:
-            if self._board is not None:
-                self.params = self.binding.resolve(self._board.get)
+            self.params = self.binding.resolve(self._read)
             self._program = self.program()
         except Exception as exc:  # a bad blackboard value or a broken program
             self._program = None

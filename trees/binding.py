@@ -7,16 +7,40 @@ again with that value, and a bad value fails the node with a clear reason.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from typing import Any
 
+import py_trees
 from pydantic import BaseModel, ValidationError
 
+from tactree.context import BLACKBOARD_NAMESPACE
 from tactree.errors import SkillFailure
 from tactree.trees.modelcheck import model_error_messages
 
-__all__ = ["ParamsBinding"]
+__all__ = ["ParamsBinding", "Reader", "blackboard_reader"]
+
+Reader = Callable[[str], Any]
+"""Reads one key of the ``/tactree`` blackboard namespace; raises ``KeyError`` when unset."""
+
+
+def _no_keys(key: str) -> Any:
+    raise KeyError(key)
+
+
+def blackboard_reader(behaviour: py_trees.behaviour.Behaviour, keys: Iterable[str]) -> Reader:
+    """A reader for ``keys``, declared as READ on a client attached to ``behaviour``.
+
+    Declaring the keys (rather than reading the global blackboard) shows who
+    reads what in py_trees' blackboard views and refuses undeclared reads.
+    """
+    wanted = sorted(set(keys))
+    if not wanted:
+        return _no_keys
+    client = behaviour.attach_blackboard_client(name=f"{behaviour.name}.reads", namespace=BLACKBOARD_NAMESPACE)
+    for key in wanted:
+        client.register_key(key, access=py_trees.common.Access.READ)
+    return client.get
 
 
 @dataclass
@@ -29,7 +53,7 @@ class ParamsBinding:
     context: dict[str, Any] = field(default_factory=dict)
     instance: BaseModel | None = None
 
-    def resolve(self, read: Callable[[str], Any]) -> BaseModel:
+    def resolve(self, read: Reader) -> BaseModel:
         """The params for this start, reading each ``$key`` through ``read``."""
         if self.instance is not None:
             return self.instance

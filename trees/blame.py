@@ -73,7 +73,7 @@ def _guard_values(behaviour: Behaviour) -> list[GuardValue]:
     last = getattr(behaviour, "last", None)
     if last is None:
         return []
-    pairs = last if isinstance(last, list) else [(getattr(behaviour, "guard").name, last)]
+    pairs = last if isinstance(last, list) else [(behaviour.guard.name, last)]
     return [GuardValue(name, r.ok, r.value, r.threshold, r.message) for name, r in pairs]
 
 

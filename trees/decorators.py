@@ -8,12 +8,12 @@ a simulated run times out after simulated seconds and stays deterministic.
 from __future__ import annotations
 
 from collections.abc import Iterator, Sequence
-from typing import Any
 
 import py_trees
 
-from tactree.context import BLACKBOARD_NAMESPACE, RunContext
+from tactree.context import RunContext
 from tactree.registry import GuardResult
+from tactree.trees.binding import blackboard_reader
 from tactree.trees.guard import Guard
 
 __all__ = ["Guarded", "RunTimeout"]
@@ -34,17 +34,11 @@ class Guarded(py_trees.decorators.Decorator):
         self.pre, self.hold, self.post = list(pre), list(hold), list(post)
         self.last: list[tuple[str, GuardResult]] = []
         self._failed: str | None = None
-        keys = {k for g in (*self.pre, *self.hold, *self.post) for k in g.binding.refs.values()}
-        self._board = None
-        if keys:
-            self._board = self.attach_blackboard_client(name=f"{name}.guards", namespace=BLACKBOARD_NAMESPACE)
-            for key in keys:
-                self._board.register_key(key, access=py_trees.common.Access.READ)
+        self._read = blackboard_reader(self, (k for g in (*self.pre, *self.hold, *self.post) for k in g.binding.refs.values()))
 
     def _first_failure(self, guards: Sequence[Guard], phase: str) -> str | None:
-        read: Any = self._board.get if self._board is not None else dict().__getitem__
         for guard in guards:
-            result = guard.check(self.ctx, read)
+            result = guard.check(self.ctx, self._read)
             self.last = [(f"{phase}:{guard.name}", result)]
             if not result.ok:
                 return f"{phase} guard {result.describe(guard.name)}"

@@ -2,14 +2,12 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any
 
 from tactree.context import RunContext
 from tactree.errors import failure_reason
 from tactree.registry import ConditionInfo, GuardResult
-from tactree.trees.binding import ParamsBinding
+from tactree.trees.binding import ParamsBinding, Reader
 
 __all__ = ["Guard"]
 
@@ -22,7 +20,7 @@ class Guard:
     info: ConditionInfo
     binding: ParamsBinding
 
-    def check(self, ctx: RunContext, read: Callable[[str], Any]) -> GuardResult:
+    def check(self, ctx: RunContext, read: Reader) -> GuardResult:
         try:
             params = self.binding.instance if self.binding.instance is not None else self.binding.resolve(read)
             return self.info.evaluate(params, ctx)

@@ -17,26 +17,13 @@ import py_trees
 from tactree.context import BLACKBOARD_NAMESPACE, RunContext
 from tactree.errors import failure_reason
 from tactree.registry import GuardResult, PlannerInfo
-from tactree.trees.binding import ParamsBinding
 from tactree.trees import workers
+from tactree.trees.binding import ParamsBinding, blackboard_reader
 from tactree.trees.guard import Guard
 
 __all__ = ["ConditionBehaviour", "PlannerBehaviour"]
 
 Status = py_trees.common.Status
-
-
-def _no_keys(key: str) -> Any:
-    raise KeyError(key)
-
-
-def _reader(behaviour: py_trees.behaviour.Behaviour, binding: ParamsBinding) -> Any:
-    if not binding.refs:
-        return None
-    client = behaviour.attach_blackboard_client(name=f"{behaviour.name}.params", namespace=BLACKBOARD_NAMESPACE)
-    for key in binding.refs.values():
-        client.register_key(key, access=py_trees.common.Access.READ)
-    return client
 
 
 class ConditionBehaviour(py_trees.behaviour.Behaviour):
@@ -47,8 +34,7 @@ class ConditionBehaviour(py_trees.behaviour.Behaviour):
         self.guard = guard
         self.ctx = ctx
         self.last: GuardResult | None = None
-        board = _reader(self, guard.binding)
-        self._read = board.get if board is not None else _no_keys
+        self._read = blackboard_reader(self, guard.binding.refs.values())
 
     def update(self) -> Status:
         self.last = self.guard.check(self.ctx, self._read)
@@ -67,7 +53,7 @@ class PlannerBehaviour(py_trees.behaviour.Behaviour):
         self.out = out
         self._future: concurrent.futures.Future[Any] | None = None
         self._error: str | None = None
-        self._board = _reader(self, binding)
+        self._read = blackboard_reader(self, binding.refs.values())
         self._writer = None
         if out:
             self._writer = self.attach_blackboard_client(name=f"{name}.out", namespace=BLACKBOARD_NAMESPACE)
@@ -76,8 +62,7 @@ class PlannerBehaviour(py_trees.behaviour.Behaviour):
     def initialise(self) -> None:
         self._error = None
         try:
-            read = self._board.get if self._board is not None else _no_keys
-            params = self.binding.resolve(read)
+            params = self.binding.resolve(self._read)
             self._future = workers.submit(self.info.compute, params, self.ctx)
             self.feedback_message = "computing"
         except Exception as exc:

@@ -42,7 +42,7 @@ def test_eq_3_5_on_hand_computed_numbers(length, offset, pitch, wires, expected)
 
 def test_each_extra_wire_moves_the_grasp_by_one_pitch():
     heights = [grasp_coordinate(0.022, 0.004, 0.005, n) for n in range(1, 5)]
-    assert [b - a for a, b in zip(heights, heights[1:])] == pytest.approx([0.005] * 3)
+    assert [b - a for a, b in zip(heights, heights[1:], strict=False)] == pytest.approx([0.005] * 3)
 
 
 @pytest.mark.parametrize(("branch", "wires", "expected"), [("LU11", 3, 0.0080), ("LU11", 1, -0.0020), ("MO6", 4, 0.0069), ("LU10", 2, 0.0050)])

@@ -384,7 +384,7 @@ def test_failing_hold_guard_halts_the_running_child_and_names_guard_and_value(wr
         faults="faults: {signals: [{signal: proximity, device: left, value: 0.015, start: 0.5}]}",
         guards="hold: [wire_present]",
     ))
-    guards, skill = t.node("guards Reach"), t.node("Reach")
+    guards = t.node("guards Reach")
     t.tick()
     (command,) = t.backend.active_commands()
     history = t.run("guards Reach", "Reach")

@@ -21,7 +21,6 @@ from hypothesis import strategies as st
 from typer.testing import CliRunner
 
 from tactree.cli import app
-
 from tests.conftest import FIXTURES, TASK_SPECS
 
 BASES: dict[str, dict[str, Path]] = {

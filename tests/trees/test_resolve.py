@@ -17,7 +17,6 @@ from tactree.trees.diagnostics import Diagnostic, Diagnostics, Location
 from tactree.trees.model import NodeSpec
 from tactree.trees.resolve import substitute
 from tactree.trees.source import Located
-
 from tests.conftest import TASK_SPECS
 
 WriteSpec = Callable[..., Path]
