@@ -8,8 +8,9 @@ short message to succeed, and raises :class:`~tactree.errors.SkillFailure` to
 fail with a reason. The py_trees lifecycle maps onto it (py_trees'
 ``demos/action.py`` contract): ``initialise`` binds params and starts the
 program, ``update`` advances it by at most one command per tick and never
-blocks, ``terminate`` cancels every command the skill started and stops its
-devices. Any exception in a program becomes this node's FAILURE.
+blocks, ``terminate`` (on success, failure or halt) cancels every command
+the skill started and stops the devices it holds as resources. Any exception
+in a program becomes this node's FAILURE.
 """
 
 from __future__ import annotations
@@ -43,7 +44,7 @@ class Until:
 
 
 class SkillBehaviour(py_trees.behaviour.Behaviour):
-    """A skill node; subclasses implement :meth:`program` and may override :meth:`stop_devices`."""
+    """A skill node; subclasses implement :meth:`program`."""
 
     INFO: ClassVar[SkillInfo]
 
@@ -65,7 +66,19 @@ class SkillBehaviour(py_trees.behaviour.Behaviour):
         """The skill's steps; see the module docstring."""
 
     def stop_devices(self) -> None:
-        """Stop the devices this skill drives (called when halted)."""
+        """Stop the devices this skill holds as resources (whenever it ends or is halted).
+
+        Cancelling the skill's commands already stops their motions; this also
+        stops whatever the program drove without a tracked command.
+        """
+        if self.params is None:
+            return
+        backend = self.ctx.backend
+        tables = {"arm": backend.arms, "gripper": backend.grippers, "tool": backend.tools}
+        for kind, name in self.INFO.resources_for(self.params.model_dump()).items():
+            device = tables.get(kind, {}).get(name)
+            if device is not None:
+                device.stop()
 
     # -- py_trees lifecycle ----------------------------------------------------
     def initialise(self) -> None:
@@ -124,8 +137,7 @@ class SkillBehaviour(py_trees.behaviour.Behaviour):
         if self._program is not None:
             self._program.close()
             self._program = None
-        if new_status is Status.INVALID:
-            self.stop_devices()
+        self.stop_devices()
 
     # -- helpers for programs --------------------------------------------------
     def send(self, command: Command) -> Command:
