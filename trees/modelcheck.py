@@ -8,6 +8,7 @@ ours (unknown fields get a "did you mean").
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Sequence
 from typing import Any, TypeVar
 
@@ -56,6 +57,21 @@ def _clean(msg: str) -> str:
     return msg
 
 
+_BOUND_ERRORS = {"greater_than", "greater_than_equal", "less_than", "less_than_equal"}
+
+
+@functools.cache
+def _units(model: type[BaseModel]) -> dict[str, str]:
+    """SI unit of each quantity field of ``model`` (lists of quantities included)."""
+    props = model.model_json_schema().get("properties", {})
+    out = {}
+    for name, prop in props.items():
+        unit = prop.get("unit") or prop.get("items", {}).get("unit")
+        if unit:
+            out[name] = unit
+    return out
+
+
 def model_error_messages(
     exc: ValidationError, model: type[BaseModel]
 ) -> list[tuple[tuple[str | int, ...], str, str]]:
@@ -72,6 +88,9 @@ def model_error_messages(
             msg = f"unknown field `{name}`" + did_you_mean(name, known)
         else:
             msg = _clean(err["msg"])
+            unit = _units(model).get(str(loc[0])) if loc and kind in _BOUND_ERRORS else None
+            if unit:
+                msg += f" {unit} (values are converted to SI units)"
         out.append((loc, kind, msg))
     return out
 
