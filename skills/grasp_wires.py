@@ -36,6 +36,7 @@ class GraspWiresParams(MotionParams):
     params=GraspWiresParams,
     summary="G: grasp n wires next to the connector at the height of Eq. 3.5",
     resources={"arm": "{arm}", "gripper": "{arm}"},
+    post=[("grasped", {"gripper": "{arm}"})],
 )
 class GraspWires(SkillBehaviour):
     params: GraspWiresParams

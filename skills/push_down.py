@@ -34,6 +34,7 @@ class PushDownParams(MotionParams):
     params=PushDownParams,
     summary="PD: push the routed wires down into each clip",
     resources={"arm": "{arm}", "gripper": "{arm}"},
+    hold=[("force_below", {"arm": "{arm}", "limit": 28.0})],
 )
 class PushDown(SkillBehaviour):
     params: PushDownParams

@@ -53,6 +53,7 @@ def arc_waypoints(center: Pose, radius: float, start_height: float, steps: int =
     params=RouteParams,
     summary="R: route grasped wires through clips with linear moves and a circular entry",
     resources={"arm": "{arm}", "gripper": "{arm}"},
+    hold=[("force_below", {"arm": "{arm}", "limit": 28.0})],
 )
 class Route(SkillBehaviour):
     params: RouteParams

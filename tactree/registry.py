@@ -78,7 +78,9 @@ class SkillInfo:
 
     ``resources`` maps a resource kind to a template over the params, e.g.
     ``{"arm": "{arm}", "gripper": "{arm}"}``; two branches of a ``parallel``
-    may not claim the same resource.
+    may not claim the same resource. Default guards (``pre``/``hold``/``post``)
+    apply when a spec does not write that list; a guard param written
+    ``"{field}"`` takes the skill's param of that name (``{"arm": "{arm}"}``).
     """
 
     name: str

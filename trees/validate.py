@@ -11,6 +11,7 @@ resource (arm, gripper, tool). Each leaf and guard gets its
 from __future__ import annotations
 
 import re
+from collections.abc import Mapping
 from typing import Any
 
 from tactree.registry import ConditionInfo, Registry, SkillInfo
@@ -61,8 +62,9 @@ class _Checker:
         defaults = node.info if isinstance(node.info, SkillInfo) else None
         for kind in ("pre", "hold", "post"):
             guards = getattr(node, kind)
-            if guards is None and defaults is not None:
-                guards = [GuardSpec(g.name, Located.from_plain(dict(g.params), node.loc), node.loc, field_path(node.path, kind))
+            if guards is None and defaults is not None and node.binding is not None:
+                values = _param_values(node.binding)
+                guards = [GuardSpec(g.name, Located.from_plain(_fill(g.params, values), node.loc), node.loc, field_path(node.path, kind))
                           for g in getattr(defaults, kind)]
                 setattr(node, kind, guards)
             for guard in guards or []:
@@ -99,12 +101,29 @@ class _Checker:
         return ParamsBinding(model, instance=instance)
 
 
+def _param_values(binding: ParamsBinding) -> dict[str, Any]:
+    """The params known at load time: all of them, or the defaults and static ones when some come from the blackboard."""
+    if binding.instance is not None:
+        return binding.instance.model_dump()
+    defaults = {name: f.default for name, f in binding.model.model_fields.items() if not f.is_required()}
+    return {**defaults, **binding.static}
+
+
+def _fill(params: Mapping[str, Any], values: dict[str, Any]) -> dict[str, Any]:
+    """A default guard's params with ``"{field}"`` templates filled from the skill's params."""
+    out = {}
+    for key, value in params.items():
+        if isinstance(value, str) and value.startswith("{") and value.endswith("}") and value[1:-1] in values:
+            value = values[value[1:-1]]
+        out[key] = value
+    return out
+
+
 def _resources(node: NodeSpec) -> dict[tuple[str, str], NodeSpec]:
     out: dict[tuple[str, str], NodeSpec] = {}
     for leaf in node.walk():
         if isinstance(leaf.info, SkillInfo) and leaf.binding is not None:
-            params = leaf.binding.instance.model_dump() if leaf.binding.instance is not None else leaf.binding.static
-            for res, value in leaf.info.resources_for(params).items():
+            for res, value in leaf.info.resources_for(_param_values(leaf.binding)).items():
                 out.setdefault((res, value), leaf)
     return out
 

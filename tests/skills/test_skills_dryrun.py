@@ -174,11 +174,21 @@ def test_grasp_wires_with_proximity_fails_when_the_wire_is_too_far(write_spec):
 
 
 def test_grasp_wires_without_proximity_ignores_the_sensor(write_spec):
+    """`post: []` drops the default `grasped` guard so only the proximity switch is under test."""
+    result, _, _ = run_skill(
+        write_spec, "grasp_wires", params(pick_from="LU11", wires="3", proximity="false", post="[]"),
+        faults="faults: {signals: [{signal: proximity, device: left, value: null}]}",
+    )
+    assert result.status == "SUCCESS"
+
+
+def test_grasp_wires_default_post_guard_catches_fingers_closed_on_nothing(write_spec):
     result, _, _ = run_skill(
         write_spec, "grasp_wires", params(pick_from="LU11", wires="3", proximity="false"),
         faults="faults: {signals: [{signal: proximity, device: left, value: null}]}",
     )
-    assert result.status == "SUCCESS"
+    assert result.status == "FAILURE"
+    assert result.failure.reason == "post guard grasped: gripper width 0.0 mm ≤ 0.5 mm"
 
 
 def test_grasp_wires_refuses_more_wires_than_the_branch_has(write_spec):

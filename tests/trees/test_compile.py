@@ -46,6 +46,13 @@ def structure(node: py_trees.behaviour.Behaviour) -> tuple:
     )
 
 
+def core(node: py_trees.behaviour.Behaviour) -> py_trees.behaviour.Behaviour:
+    """The node itself under the decorators compiled around it (default guards included)."""
+    while getattr(node, "tactree_role", "node") != "node":
+        node = node.decorated
+    return node
+
+
 def leaf_params(root: py_trees.behaviour.Behaviour) -> list[tuple[str, object]]:
     return [(leaf.name, leaf.binding.instance) for leaf in root.iterate() if isinstance(leaf, SkillBehaviour)]
 
@@ -64,7 +71,8 @@ def test_fig3_14_operation_list_and_explicit_dialect_compile_to_the_same_tree():
 def test_fig3_14_compiles_to_a_sequence_of_the_five_operations():
     root, _ = compile_file(FIXTURES / "fig3_14.yaml")
     assert isinstance(root, py_trees.composites.Sequence)
-    assert [(type(c).__name__, c.name) for c in root.children] == [
+    assert [type(c).__name__ for c in root.children] == ["PlaceConnector", "Guarded", "Guarded", "Guarded", "Tape"]
+    assert [(type(core(c)).__name__, core(c).name) for c in root.children] == [
         ("PlaceConnector", "Place LU11 connector"),
         ("PushDown", "Push down 3 LU11 wires"),
         ("Route", "Route 3 LU11 wires"),
@@ -72,11 +80,14 @@ def test_fig3_14_compiles_to_a_sequence_of_the_five_operations():
         ("Tape", "First taping"),
     ]
     assert [c.tactree_spec.operation for c in root.children] == ["PC", "PD", "R", "G", "T"]
+    hold = [g.name for g in root.children[1].hold] + [g.name for g in root.children[2].hold]
+    assert hold == ["force_below", "force_below"]  # the default guards of push_down and route
+    assert [g.name for g in root.children[3].post] == ["grasped"]  # and of grasp_wires
 
 
 def test_fig3_14_params_are_converted_to_si_units():
     root, _ = compile_file(FIXTURES / "fig3_14.yaml")
-    place, push, route, grasp, tape = (c.binding.instance for c in root.children)
+    place, push, route, grasp, tape = (core(c).binding.instance for c in root.children)
     assert place.connector == "LU11"
     assert place.vel_max == pytest.approx(-0.01)  # m/s, the sign as written
     assert place.indicator_threshold == pytest.approx(0.20e-3)  # bare number in mm
