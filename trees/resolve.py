@@ -216,14 +216,15 @@ class _Expander:
         node = parse_node(substitute(body, scope, self.diags, path), path, self.diags)
         if node is None:
             return None
-        return self.expand(node, doc, scope, stack)
+        return self.expand(node, doc, stack)
 
-    def expand(self, node: NodeSpec, doc: Document, scope: dict[str, Located], stack: tuple[str, ...]) -> NodeSpec | None:
+    def expand(self, node: NodeSpec, doc: Document, stack: tuple[str, ...]) -> NodeSpec | None:
+        """Replace every ``use:``/``include:`` under ``node`` (whose strings are already substituted)."""
         if node.kind == "use":
-            return self._use(node, doc, scope, stack)
+            return self._use(node, doc, stack)
         if node.kind == "include":
             return self._include(node, doc, stack)
-        expanded = (self.expand(c, doc, scope, stack) for c in node.children)
+        expanded = (self.expand(c, doc, stack) for c in node.children)
         node.children = [c for c in expanded if c is not None]
         return node
 
@@ -246,7 +247,7 @@ class _Expander:
                 ok = False
         return scope if ok else None
 
-    def _use(self, node: NodeSpec, doc: Document, scope: dict[str, Located], stack: tuple[str, ...]) -> NodeSpec | None:
+    def _use(self, node: NodeSpec, doc: Document, stack: tuple[str, ...]) -> NodeSpec | None:
         sub = doc.subtrees.get(node.target)
         if sub is None:
             self.diags.error(node.where, field_path(node.path, "use"), f"unknown subtree `{node.target}`" + did_you_mean(node.target, doc.subtrees))

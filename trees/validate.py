@@ -30,15 +30,18 @@ BLACKBOARD_REF = re.compile(r"^\$([A-Za-z_][A-Za-z0-9_]*)$")
 
 def validate_tree(tree: NodeSpec, registry: Registry, cell: Cell | None, diags: Diagnostics) -> set[str]:
     """Check ``tree`` in place (attaching infos and bindings); returns the blackboard keys written."""
-    written = {n.out for n in tree.walk() if n.kind == "planner" and n.out}
+    written: set[str] = set()
+    for node in tree.walk():
+        if node.kind == "planner" and node.out:
+            written.add(node.out)
     context: dict[str, Any] = {"cell": cell} if cell is not None else {}
-    checker = _Checker(registry, context, written, diags)  # type: ignore[arg-type]
+    checker = _Checker(registry, context, written, diags)
     for node in tree.walk():
         checker.node(node)
     for node in tree.walk():
         if node.kind == "parallel":
             _check_resources(node, diags)
-    return written  # type: ignore[return-value]
+    return written
 
 
 class _Checker:
@@ -52,7 +55,7 @@ class _Checker:
         if node.kind in LEAVES:
             info = self.registry.get(node.kind, node.target)  # type: ignore[arg-type]
             if info is None:
-                key = "skill" if node.operation else node.kind
+                key = "type" if node.operation else node.kind
                 hint = did_you_mean(node.target, self.registry.names(node.kind))  # type: ignore[arg-type]
                 where = f"operation `{node.operation}` → " if node.operation else ""
                 self.diags.error(node.where, field_path(node.path, key), f"{where}unknown {node.kind} `{node.target}`{hint}")
