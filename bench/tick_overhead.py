@@ -8,7 +8,13 @@ plain py_trees: its guard leaves call the same condition function and its
 wait leaf polls the backend clock. Runs alternate between the two, and the
 median of the repeats is reported as µs per node per tick and as a ratio.
 
-    .venv/bin/python bench/tick_overhead.py [--ticks 2000] [--repeats 7]
+    .venv/bin/python bench/tick_overhead.py [--ticks 1000] [--repeats 15]
+
+Wall time on a shared machine moves by ±10 % between invocations, so
+``--instructions`` also counts the CPU instructions of each variant's tick
+loop under valgrind's callgrind (same binary, same inputs: the same count
+every time), which gives a noise-free ratio. It needs valgrind and takes a
+few minutes.
 """
 
 from __future__ import annotations
@@ -16,6 +22,7 @@ from __future__ import annotations
 import argparse
 import os
 import statistics
+import subprocess
 import sys
 import tempfile
 import time
@@ -108,18 +115,61 @@ def time_tactree(spec: tactree.Spec, ticks: int) -> float:
     return result.wall_time
 
 
+def _load(tmp: str, nodes: int) -> tuple[int, tactree.Spec]:
+    branches = (nodes - 1) // (GUARDS_PER_SEQUENCE + 2)
+    path = Path(tmp) / f"bench_{nodes}.yaml"
+    path.write_text(spec_text(branches))
+    return branches, tactree.load(path)
+
+
+def _one(variant: str, nodes: int, ticks: int) -> None:
+    """Run one variant's tick loop alone (the unit callgrind counts)."""
+    with tempfile.TemporaryDirectory() as tmp:
+        branches, spec = _load(tmp, nodes)
+        if variant == "hand":
+            time_hand(branches, spec, ticks)
+        else:
+            time_tactree(spec, ticks)
+
+
+def _count(variant: str, nodes: int, ticks: int) -> int:
+    """Instructions of a whole process that builds ``variant`` and ticks it ``ticks`` times."""
+    with tempfile.TemporaryDirectory() as tmp:
+        out = Path(tmp) / "callgrind.out"
+        cmd = [
+            "valgrind", "--tool=callgrind", f"--callgrind-out-file={out}",
+            sys.executable, __file__, "--one", variant, "--nodes", str(nodes), "--ticks", str(ticks),
+        ]
+        proc = subprocess.run(cmd, capture_output=True, text=True, check=False)
+        if proc.returncode != 0:
+            raise RuntimeError(proc.stderr[-2000:])
+        for line in out.read_text().splitlines():
+            if line.startswith(("summary:", "totals:")):
+                return int(line.split()[1])
+    raise RuntimeError("callgrind wrote no totals")
+
+
+def _instructions(variant: str, nodes: int, ticks: int) -> int:
+    """Instructions spent in ``ticks`` ticks: a long run minus a short one (start-up and set-up cancel)."""
+    base = 10
+    return _count(variant, nodes, base + ticks) - _count(variant, nodes, base)
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--ticks", type=int, default=2000, help="ticks per timed run of the 100-node tree (÷10 for 1000 nodes)")
-    parser.add_argument("--repeats", type=int, default=7)
+    parser.add_argument("--ticks", type=int, default=1000, help="ticks per timed run of the 100-node tree (÷10 for 1000 nodes)")
+    parser.add_argument("--repeats", type=int, default=15)
+    parser.add_argument("--instructions", action="store_true", help="also count instructions under callgrind")
+    parser.add_argument("--one", choices=("hand", "tactree"), help=argparse.SUPPRESS)
+    parser.add_argument("--nodes", type=int, default=100, help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
+    if args.one:
+        _one(args.one, args.nodes, args.ticks)
+        return 0
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         for nodes in (100, 1000):
-            branches = (nodes - 1) // (GUARDS_PER_SEQUENCE + 2)
-            path = Path(tmp) / f"bench_{nodes}.yaml"
-            path.write_text(spec_text(branches))
-            spec = tactree.load(path)
+            branches, spec = _load(tmp, nodes)
             count = len(spec.tree.walk())
             ticks = args.ticks if nodes == 100 else max(args.ticks // 10, 50)
             hand, ours = [], []
@@ -133,6 +183,11 @@ def main(argv: list[str] | None = None) -> int:
     print(f"{'nodes':>6} {'ticks':>6} {'py_trees µs/node/tick':>22} {'tactree µs/node/tick':>21} {'ratio':>6}")
     for count, ticks, h, t, ratio in rows:
         print(f"{count:>6} {ticks:>6} {h:>22.3f} {t:>21.3f} {ratio:>6.3f}")
+    if args.instructions:
+        print(f"{'nodes':>6} {'ticks':>6} {'py_trees instr/node/tick':>25} {'tactree instr/node/tick':>24} {'ratio':>6}")
+        for nodes, ticks in ((100, 200), (1000, 20)):
+            hand, ours = _instructions("hand", nodes, ticks), _instructions("tactree", nodes, ticks)
+            print(f"{nodes:>6} {ticks:>6} {hand / ticks / nodes:>25.0f} {ours / ticks / nodes:>24.0f} {ours / hand:>6.3f}")
     print(f"python {sys.version.split()[0]}, py_trees {metadata.version('py_trees')}, {os.cpu_count()} CPUs")
     return 0
 
