@@ -23,7 +23,16 @@ fi
 
 python=${PYTHON:-python3}
 if [ ! -x .venv/bin/python ]; then
-  "$python" -m venv .venv
+  if ! "$python" -m venv .venv 2>/dev/null; then
+    # Debian's python3 ships venv separately.
+    rm -rf .venv
+    if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null; then
+      echo "tactree setup: apt-get install python3-venv" >&2
+      apt-get update -qq
+      DEBIAN_FRONTEND=noninteractive apt-get install -y -qq python3-venv >/dev/null
+    fi
+    "$python" -m venv .venv
+  fi
 fi
 stamp=.venv/.tactree-installed
 if [ ! -f "$stamp" ] || [ pyproject.toml -nt "$stamp" ]; then
