@@ -48,6 +48,10 @@ class Pose:
         r = tuple(float(a + b) for a, b in zip(self.rpy_world, drpy, strict=True))
         return Pose(p, r)  # type: ignore[arg-type]
 
+    def distance(self, other: Pose) -> float:
+        """Euclidean distance between the two positions [m]."""
+        return float(np.linalg.norm(np.subtract(self.p_world, other.p_world)))
+
 
 @dataclass(frozen=True)
 class Wrench:
