@@ -125,18 +125,25 @@ def render_dot(spec: Spec) -> str:
     return "\n".join(out) + "\n"
 
 
+def _write(target: Path, text: str) -> None:
+    try:
+        target.write_text(text, encoding="utf-8")
+    except OSError as exc:
+        raise TactreeError(f"{target}: cannot write: {exc.strerror or exc}") from exc
+
+
 def render_file(spec: Spec, target: Path) -> None:
     """Write ``target``; its suffix (``.txt``, ``.dot``, ``.svg``, ``.png``) picks the format."""
     suffix = target.suffix.lower()
     if suffix == ".txt":
-        target.write_text(render_text(spec), encoding="utf-8")
+        _write(target, render_text(spec))
         return
-    dot = render_dot(spec)
     if suffix == ".dot":
-        target.write_text(dot, encoding="utf-8")
+        _write(target, render_dot(spec))
         return
     if suffix not in (".svg", ".png"):
         raise TactreeError(f"{target}: unknown output format `{suffix or '(none)'}`; use .txt, .dot, .svg or .png")
+    dot = render_dot(spec)
     exe = shutil.which("dot")
     if exe is None:
         raise TactreeError(f"{target}: drawing {suffix} needs Graphviz's `dot` (apt-get install graphviz); .txt and .dot need nothing")

@@ -135,6 +135,14 @@ def test_render_refuses_an_unknown_format(tmp_path: Path) -> None:
     assert "unknown output format `.gif`" in proc.stderr
 
 
+@pytest.mark.parametrize("suffix", [".txt", ".png"])
+def test_render_into_a_missing_folder_is_a_clear_error(tmp_path: Path, suffix: str) -> None:
+    proc = tactree("render", str(TASK_SPECS / "harness_demo.yaml"), "-o", str(tmp_path / "no" / f"tree{suffix}"))
+    assert proc.returncode == 2
+    assert proc.stderr.startswith(f"error: {tmp_path / 'no' / f'tree{suffix}'}: ")
+    assert "Traceback" not in proc.stderr and "internal error" not in proc.stderr
+
+
 def test_skills_json_lists_skills_conditions_and_planners_from_their_models() -> None:
     proc = tactree("skills", "--json")
     assert proc.returncode == 0
