@@ -10,7 +10,7 @@ from tactree.backend import Arm, Gripper, Pose
 from tactree.skills.base import Program
 from tactree.trees.units import Force, Length, Velocity
 
-__all__ = ["ArmName", "SkillParams", "MotionParams", "approach", "retreat", "set_gripper"]
+__all__ = ["ArmName", "GripForce", "SkillParams", "MotionParams", "approach", "retreat", "set_gripper"]
 
 ArmName = Literal["left", "right"]
 """``left`` carries the gripper with the sensorized finger, ``right`` the taping gun (§3.2)."""

@@ -25,6 +25,7 @@ __all__ = [
     "load",
     "compile",
     "run",
+    "clear_blackboard",
     "Spec",
     "RunResult",
     "Registry",

@@ -9,7 +9,7 @@ ours (unknown fields get a "did you mean").
 from __future__ import annotations
 
 import functools
-from collections.abc import Sequence
+from collections.abc import Collection, Sequence
 from typing import Any, TypeVar
 
 from pydantic import BaseModel, ValidationError
@@ -102,7 +102,7 @@ def validate_located(
     path: str,
     data: dict[str, Any] | None = None,
     context: dict[str, Any] | None = None,
-    ignore: set[str] = frozenset(),  # type: ignore[assignment]
+    ignore: Collection[str] = (),
 ) -> M | None:
     """Validate ``data`` (default: ``node.plain()``) against ``model``.
 
