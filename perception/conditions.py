@@ -15,6 +15,7 @@ from pydantic import BaseModel, ConfigDict, Field
 from tactree.context import RunContext
 from tactree.perception.tactile_indicator import indicator_norm
 from tactree.registry import ConditionInfo, GuardResult
+from tactree.trees.telemetry import finger_topic, proximity_topic, tactile_topic, wrench_topic
 from tactree.trees.units import Force, LengthMM
 
 __all__ = ["CONDITIONS"]
@@ -78,11 +79,15 @@ def grasped(p: Grasped, ctx: RunContext) -> GuardResult:
 
 CONDITIONS = [
     ConditionInfo("tactile_indicator_above", TactileIndicatorAbove, tactile_indicator_above,  # type: ignore[arg-type]
-                  "‖I_c‖ of the sensorized finger (Eq. 3.1–3.2) is at least `threshold`"),
+                  "‖I_c‖ of the sensorized finger (Eq. 3.1–3.2) is at least `threshold`",
+                  watches=(tactile_topic("{gripper}") + ".indicator",)),
     ConditionInfo("wire_present", WirePresent, wire_present,  # type: ignore[arg-type]
-                  "the fingertip proximity sensor sees something within `max_distance`"),
+                  "the fingertip proximity sensor sees something within `max_distance`",
+                  watches=(proximity_topic("{gripper}") + ".range",)),
     ConditionInfo("force_below", ForceBelow, force_below,  # type: ignore[arg-type]
-                  "the wrist force norm is below `limit` (slip at ≈ 28 N, Fig. 3.4)"),
+                  "the wrist force norm is below `limit` (slip at ≈ 28 N, Fig. 3.4)",
+                  watches=(wrench_topic("{arm}") + ".force.norm",)),
     ConditionInfo("grasped", Grasped, grasped,  # type: ignore[arg-type]
-                  "the gripper closed on something (width above `min_width`)"),
+                  "the gripper closed on something (width above `min_width`)",
+                  watches=tuple(finger_topic("{gripper}") + f".position.{{gripper}}_finger_{side}" for side in ("left", "right"))),
 ]

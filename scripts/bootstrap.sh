@@ -2,11 +2,16 @@
 # Prepare a fresh machine for tactree: system packages (apt, when root), a
 # virtual environment in .venv, and tactree installed into it in editable mode
 # with its development extras. Idempotent: a second call only checks.
+#   bootstrap.sh        what running tactree needs (graphviz draws trees)
+#   bootstrap.sh test   also what the tests need (chromium + chromedriver for the viewer's browser tests)
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$here"
 
 apt_packages=(graphviz)
+if [ "${1:-}" = test ]; then
+  apt_packages+=(chromium chromium-driver)
+fi
 missing=()
 for pkg in "${apt_packages[@]}"; do
   dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q "install ok installed" || missing+=("$pkg")

@@ -9,7 +9,9 @@ The Python API has the powers of the CLI::
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import py_trees
 
@@ -19,6 +21,9 @@ from tactree.errors import BackendError, RegistryError, SkillFailure, SpecError,
 from tactree.registry import Registry, default_registry
 from tactree.trees.model import Spec
 from tactree.trees.runner import RunResult
+
+if TYPE_CHECKING:
+    from tactree.trees.watch import RunObserver
 
 __version__ = "0.1.0"
 __all__ = [
@@ -66,16 +71,28 @@ def run(
     seed: int | None = None,
     rate: float = 50.0,
     max_time: float | None = None,
+    log: str | Path | None = None,
+    observers: Sequence[RunObserver] = (),
+    pace: float | None = None,
 ) -> RunResult:
-    """Load (if given a path), compile and run a spec to its end; the backend is closed afterwards."""
+    """Load (if given a path), compile and run a spec to its end; the backend is closed afterwards.
+
+    ``log`` writes the run to an MCAP file (:mod:`tactree.trees.runlog`);
+    ``observers`` (live views) see every tick; ``pace`` slows a simulated run
+    to that multiple of real time.
+    """
     from tactree.backends import create_backend
+    from tactree.trees.runlog import McapRunLog
     from tactree.trees.runner import run_tree
+    from tactree.trees.watch import RunWatch
 
     loaded = spec if isinstance(spec, Spec) else load(spec)
     world = create_backend(backend, loaded, seed) if isinstance(backend, str) else backend
     clear_blackboard()
     try:
         root = compile(loaded, world)
-        return run_tree(root, world, rate=rate, max_time=max_time, seed=seed)
+        watchers = [*observers, *([McapRunLog(log)] if log is not None else [])]
+        watch = RunWatch(loaded, root, world, watchers, rate=rate, seed=seed) if watchers else None
+        return run_tree(root, world, rate=rate, max_time=max_time, seed=seed, watch=watch, pace=pace)
     finally:
         world.close()

@@ -1,4 +1,4 @@
-"""The ``tactree`` command line: validate, render, run, skills.
+"""The ``tactree`` command line: validate, render, run, view, replay, blame, plot, skills.
 
 Exit codes: 0 success (a valid spec, a tree that ended in SUCCESS), 1 a tree
 that ended in FAILURE, 2 a user error (invalid spec, missing file, unknown
@@ -11,6 +11,7 @@ from __future__ import annotations
 import json
 import os
 import sys
+import time
 from collections.abc import Callable
 from pathlib import Path
 from typing import Annotated, Any, TypeVar
@@ -35,6 +36,8 @@ err = Console(stderr=True, highlight=False, soft_wrap=True)
 T = TypeVar("T")
 
 EXIT_OK, EXIT_FAILURE, EXIT_USER_ERROR, EXIT_INTERNAL = 0, 1, 2, 3
+RUNS_DIR = Path("runs")
+"""Where run logs go by default (relative to the working directory)."""
 
 
 def _report(exc: TactreeError) -> None:
@@ -90,6 +93,38 @@ def render(
     out.print(f"wrote {output}")
 
 
+def default_log_path(spec: Path, seed: int | None) -> Path:
+    """Where a run's log goes unless ``--log`` says otherwise: ``runs/<spec>-<date>-<time>[-s<seed>].mcap``."""
+    stamp = time.strftime("%Y%m%d-%H%M%S")
+    suffix = f"-s{seed}" if seed is not None else ""
+    path = RUNS_DIR / f"{spec.stem}-{stamp}{suffix}.mcap"
+    n = 1
+    while path.exists():
+        n += 1
+        path = RUNS_DIR / f"{spec.stem}-{stamp}{suffix}-{n}.mcap"
+    return path
+
+
+def _serve(server: Any, what: str) -> None:
+    """Serve until Ctrl-C."""
+    out.print(f"viewer: {server.url}  ({what}; Ctrl-C to stop)")
+    try:
+        server.httpd.serve_forever()
+    except KeyboardInterrupt:
+        pass
+    finally:
+        server.httpd.server_close()
+
+
+def _viewer(host: str, port: int) -> Any:
+    from tactree.trees.viewer.server import ViewerServer
+
+    server = _guarded(lambda: ViewerServer(host, port))
+    if not server.loopback:
+        err.print(f"warning: the viewer listens on {host}, reachable from other machines")
+    return server
+
+
 @app.command()
 def run(
     spec: Annotated[Path, typer.Argument(help="spec file")],
@@ -98,14 +133,36 @@ def run(
     json_out: Annotated[Path | None, typer.Option("--json", help="write the result as JSON here")] = None,
     rate: Annotated[float, typer.Option("--rate", help="tick rate [Hz]", min=0.1, max=10000)] = 50.0,
     max_time: Annotated[float | None, typer.Option("--max-time", help="stop after this much run time [s]", min=0.0)] = None,
+    log: Annotated[Path | None, typer.Option("--log", help="write the run log (MCAP) here [default: runs/SPEC-DATE-TIME.mcap]")] = None,
+    no_log: Annotated[bool, typer.Option("--no-log", help="write no run log")] = False,
+    live: Annotated[bool, typer.Option("--live", help="show the tree updating in the terminal")] = False,
+    view: Annotated[bool, typer.Option("--view", help="serve the live run in the web viewer (stays up after the run until Ctrl-C)")] = False,
+    host: Annotated[str, typer.Option("--host", help="viewer address (other than loopback only when asked)")] = "127.0.0.1",
+    port: Annotated[int, typer.Option("--port", help="viewer port (0: any free one)", min=0, max=65535)] = 8765,
+    pace: Annotated[float | None, typer.Option("--pace", help="run a simulation at this multiple of real time [default: 1 with --view, else as fast as possible]", min=0.001)] = None,
 ) -> None:
     """Run a spec to its end; exit 0 on SUCCESS, 1 on FAILURE, 2 on an invalid spec."""
     import tactree
     from tactree.backends import DEFAULT_BACKEND
+    from tactree.trees.liveterm import TerminalView
+    from tactree.trees.viewer.live import LiveRun
 
     chosen = backend or DEFAULT_BACKEND
-    result = _guarded(lambda: tactree.run(spec, backend=chosen, seed=seed, rate=rate, max_time=max_time))
-    data = {"spec": str(spec), "backend": chosen, **result.to_json()}
+    log_path = None if no_log else (log or default_log_path(spec, seed))
+    observers: list[Any] = []
+    server = None
+    if live:
+        observers.append(TerminalView(err))
+    if view:
+        server = _viewer(host, port)
+        feed = LiveRun(str(spec))
+        server.add_live(feed, f"{spec} (live)")
+        observers.append(feed)
+        server.start()
+        out.print(f"viewer: {server.url}")
+    result = _guarded(lambda: tactree.run(spec, backend=chosen, seed=seed, rate=rate, max_time=max_time, log=log_path,
+                                          observers=observers, pace=pace if pace is not None else (1.0 if view else None)))
+    data = {"spec": str(spec), "backend": chosen, "log": str(log_path) if log_path else None, **result.to_json()}
     if json_out is not None:
         try:
             json_out.write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")
@@ -119,7 +176,92 @@ def run(
     )
     if result.failure is not None:
         out.print(result.failure.format(), markup=False)
+    if log_path is not None:
+        out.print(f"log: {log_path}", markup=False)
+    if server is not None:
+        server.httpd.shutdown()
+        _serve(server, "the run is over")
     raise typer.Exit(EXIT_OK if result.status == "SUCCESS" else EXIT_FAILURE)
+
+
+def _read(log: Path) -> Any:
+    from tactree.trees.logread import read_log
+
+    record = _guarded(lambda: read_log(log))
+    if record.warning:
+        err.print(f"warning: {record.warning}", markup=False)
+    return record
+
+
+@app.command()
+def view(
+    logs: Annotated[list[Path], typer.Argument(help="run logs (.mcap), or folders of them")],
+    host: Annotated[str, typer.Option("--host", help="address to listen on (other than loopback only when asked)")] = "127.0.0.1",
+    port: Annotated[int, typer.Option("--port", help="port (0: any free one)", min=0, max=65535)] = 8765,
+) -> None:
+    """Serve the web viewer for recorded runs; a log that cannot be read shows as an error page."""
+    files = [f for p in logs for f in (sorted(p.glob("*.mcap")) if p.is_dir() else [p])]
+    if not files:
+        print(f"error: no run logs (*.mcap) in {', '.join(map(str, logs))}", file=sys.stderr)
+        raise typer.Exit(EXIT_USER_ERROR)
+    server = _viewer(host, port)
+    for f in files:
+        entry = server.add_log(f)
+        if entry.error:
+            err.print(f"error: {entry.error}", markup=False)
+    _serve(server, f"{len(files)} run log{'s' if len(files) != 1 else ''}")
+
+
+@app.command()
+def replay(
+    log: Annotated[Path, typer.Argument(help="run log (.mcap)")],
+    host: Annotated[str, typer.Option("--host", help="address to listen on (other than loopback only when asked)")] = "127.0.0.1",
+    port: Annotated[int, typer.Option("--port", help="port (0: any free one)", min=0, max=65535)] = 8765,
+) -> None:
+    """Open a recorded run in the web viewer, with a timeline to scrub through it."""
+    _read(log)
+    server = _viewer(host, port)
+    server.add_log(log)
+    _serve(server, f"replaying {log}")
+
+
+@app.command("blame")
+def blame_cmd(
+    log: Annotated[Path, typer.Argument(help="run log (.mcap)")],
+    seconds: Annotated[float, typer.Option("--seconds", "-n", help="how much of the watched signals to show [s]", min=0.0)] = 2.0,
+    as_json: Annotated[bool, typer.Option("--json", help="print JSON")] = False,
+) -> None:
+    """Why a logged run failed: the chain root → node, the reason, guard values, and the signals the guard watched."""
+    from tactree.trees.logblame import blame_log
+
+    found = blame_log(_read(log), seconds)
+    if as_json:
+        print(json.dumps(found.to_json(), indent=2, default=str))
+    else:
+        out.print(found.format(), markup=False)
+
+
+@app.command()
+def plot(
+    log: Annotated[Path, typer.Argument(help="run log (.mcap)")],
+    signal: Annotated[list[str] | None, typer.Option("--signal", "-s", help="signal to plot (repeat for more panels)")] = None,
+    output: Annotated[Path | None, typer.Option("-o", "--output", help="figure file (.png, .svg, .pdf)")] = None,
+    list_signals: Annotated[bool, typer.Option("--list", help="list the log's signals and exit")] = False,
+    shade: Annotated[bool, typer.Option("--shade/--no-shade", help="shade the active node along the time axis")] = True,
+) -> None:
+    """Plot logged signals over run time, with the active node of the tree shaded behind them."""
+    from tactree.trees.plot import plot_signals
+
+    record = _read(log)
+    if list_signals:
+        for name in record.signal_names():
+            print(name)
+        return
+    if output is None:
+        print("error: give -o FIGURE.png (or --list)", file=sys.stderr)
+        raise typer.Exit(EXIT_USER_ERROR)
+    _guarded(lambda: plot_signals(record, list(signal or []), output, shade=shade))
+    out.print(f"wrote {output}")
 
 
 @app.command()

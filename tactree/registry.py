@@ -111,7 +111,13 @@ class ConditionInfo:
     params: type[BaseModel]
     evaluate: Callable[[BaseModel, RunContext], GuardResult]
     summary: str
+    watches: tuple[str, ...] = ()
+    """Signals the condition reads, as templates over its params (``"/{arm}/wrench.force.norm"``)."""
     kind: Literal["condition"] = "condition"
+
+    def watch(self, params: Mapping[str, Any]) -> list[str]:
+        """The names of the logged signals this condition reads, for ``params``."""
+        return [template.format_map(params) for template in self.watches]
 
 
 @dataclass(frozen=True)

@@ -26,6 +26,7 @@ class Guarded(py_trees.decorators.Decorator):
     """Checks ``pre`` once when the child starts, ``hold`` on every tick before the
     child is ticked (a failing one halts the child), and ``post`` once the child
     succeeds. The first failing guard fails the node with its name and value.
+    ``last`` holds every guard evaluation of the latest tick (for blame and the run log).
     """
 
     def __init__(self, name: str, child: Behaviour, ctx: RunContext, pre: Sequence[Guard] = (), hold: Sequence[Guard] = (), post: Sequence[Guard] = ()) -> None:
@@ -39,12 +40,13 @@ class Guarded(py_trees.decorators.Decorator):
     def _first_failure(self, guards: Sequence[Guard], phase: str) -> str | None:
         for guard in guards:
             result = guard.check(self.ctx, self._read)
-            self.last = [(f"{phase}:{guard.name}", result)]
+            self.last.append((f"{phase}:{guard.name}", result))
             if not result.ok:
                 return f"{phase} guard {result.describe(guard.name)}"
         return None
 
     def tick(self) -> Iterator[Behaviour]:
+        self.last = []
         if self.status != Status.RUNNING:
             self.initialise()
             self._failed = self._first_failure(self.pre, "pre")

@@ -16,7 +16,7 @@ from typing import Any
 from tactree.errors import TactreeError
 from tactree.trees.model import LEAVES, GuardSpec, NodeSpec, Spec
 
-__all__ = ["KIND_STYLE", "render_text", "render_dot", "render_file", "node_summary"]
+__all__ = ["KIND_STYLE", "STATUS_STYLE", "render_text", "render_dot", "render_file", "graphviz", "node_summary"]
 
 KIND_STYLE: dict[str, tuple[str, str, str]] = {
     "sequence": ("→", "box", "#dbe9f6"),
@@ -27,6 +27,14 @@ KIND_STYLE: dict[str, tuple[str, str, str]] = {
     "planner": ("✎", "box", "#f6dde8"),
 }
 """Per node kind: symbol, Graphviz shape and fill colour (shared with the viewers)."""
+
+STATUS_STYLE: dict[str, str] = {
+    "SUCCESS": "#2e9d4f",
+    "FAILURE": "#d1342f",
+    "RUNNING": "#e8a317",
+    "INVALID": "#9aa0a6",
+}
+"""Per py_trees status: the colour the live views and plots mark a node with."""
 
 _MAX_VALUE = 40
 
@@ -99,7 +107,8 @@ def render_text(spec: Spec) -> str:
 
 
 def render_dot(spec: Spec) -> str:
-    """The tree as a Graphviz digraph, top to bottom."""
+    """The tree as a Graphviz digraph, top to bottom; node ``n<i>`` is the i-th node depth first
+    (the ids the run log and the viewer use, and the ``id`` of its group in the SVG)."""
     out = [
         "digraph tactree {",
         '  graph [rankdir=TB, fontname="DejaVu Sans", labelloc=t, label=<' + html.escape(f"{spec.name} — cell {spec.cell.name}") + ">];",
@@ -115,7 +124,7 @@ def render_dot(spec: Spec) -> str:
         rows = [f"<b>{html.escape(head)}</b>"] + [f'<font point-size="8">{html.escape(d)}</font>' for d in details]
         label = "<br/>".join(rows)
         style = ' style="rounded,filled,dashed"' if node.origin else ""
-        out.append(f'  {ident} [shape={shape}, fillcolor="{fill}"{style}, label=<{label}>];')
+        out.append(f'  {ident} [id="{ident}", shape={shape}, fillcolor="{fill}"{style}, label=<{label}>];')
         for child in node.children:
             out.append(f"  {ident} -> {walk(child)};")
         return ident
@@ -132,6 +141,17 @@ def _write(target: Path, text: str) -> None:
         raise TactreeError(f"{target}: cannot write: {exc.strerror or exc}") from exc
 
 
+def graphviz(dot: str, fmt: str) -> bytes:
+    """Lay out and draw DOT source with Graphviz's ``dot`` as ``fmt`` (``svg``, ``png``)."""
+    exe = shutil.which("dot")
+    if exe is None:
+        raise TactreeError(f"drawing {fmt} needs Graphviz's `dot` (apt-get install graphviz); .txt and .dot need nothing")
+    proc = subprocess.run([exe, f"-T{fmt}"], input=dot.encode(), capture_output=True, check=False, timeout=120)
+    if proc.returncode != 0:
+        raise TactreeError(f"graphviz failed: {proc.stderr.decode(errors='replace').strip()}")
+    return proc.stdout
+
+
 def render_file(spec: Spec, target: Path) -> None:
     """Write ``target``; its suffix (``.txt``, ``.dot``, ``.svg``, ``.png``) picks the format."""
     suffix = target.suffix.lower()
@@ -143,10 +163,11 @@ def render_file(spec: Spec, target: Path) -> None:
         return
     if suffix not in (".svg", ".png"):
         raise TactreeError(f"{target}: unknown output format `{suffix or '(none)'}`; use .txt, .dot, .svg or .png")
-    dot = render_dot(spec)
-    exe = shutil.which("dot")
-    if exe is None:
-        raise TactreeError(f"{target}: drawing {suffix} needs Graphviz's `dot` (apt-get install graphviz); .txt and .dot need nothing")
-    proc = subprocess.run([exe, f"-T{suffix[1:]}", "-o", str(target)], input=dot.encode(), capture_output=True, check=False, timeout=120)
-    if proc.returncode != 0:
-        raise TactreeError(f"{target}: graphviz failed: {proc.stderr.decode(errors='replace').strip()}")
+    try:
+        data = graphviz(render_dot(spec), suffix[1:])
+    except TactreeError as exc:
+        raise TactreeError(f"{target}: {exc}") from None
+    try:
+        target.write_bytes(data)
+    except OSError as exc:
+        raise TactreeError(f"{target}: cannot write: {exc.strerror or exc}") from exc

@@ -21,6 +21,7 @@ import py_trees
 from tactree.backend import Backend
 from tactree.trees import workers
 from tactree.trees.blame import Blame, blame, node_path
+from tactree.trees.watch import RunWatch
 
 __all__ = ["RunResult", "run_tree"]
 
@@ -62,8 +63,15 @@ def run_tree(
     realtime: bool = False,
     on_tick: Callable[[py_trees.behaviour.Behaviour, int], None] | None = None,
     seed: int | None = None,
+    watch: RunWatch | None = None,
+    pace: float | None = None,
 ) -> RunResult:
-    """Tick ``root`` at ``rate`` [Hz] until it ends or ``max_time`` [s] of run time passes."""
+    """Tick ``root`` at ``rate`` [Hz] until it ends or ``max_time`` [s] of run time passes.
+
+    ``watch`` (the run log and live views) sees every tick. ``pace`` slows a
+    simulated run down to ``pace`` × real time (1.0: as fast as the wall clock,
+    for watching it live) without changing what it computes.
+    """
     if rate <= 0:
         raise ValueError("tick rate must be positive")
     period = 1.0 / rate
@@ -73,10 +81,15 @@ def run_tree(
     ticks = 0
     stopped_by = "tree"
     forced_reason: str | None = None
+    wall_per_tick = period if realtime else (period / pace if pace else 0.0)
+    if watch is not None:
+        watch.start()
     try:
         while True:
             tree.tick()
             ticks += 1
+            if watch is not None:
+                watch.after_tick(ticks)
             if on_tick is not None:
                 on_tick(root, ticks)
             if root.status in (Status.SUCCESS, Status.FAILURE):
@@ -87,8 +100,8 @@ def run_tree(
             if not realtime:
                 workers.drain()
             backend.step(period)
-            if realtime:
-                lag = start_wall + ticks * period - time.perf_counter()
+            if wall_per_tick:
+                lag = start_wall + ticks * wall_per_tick - time.perf_counter()
                 if lag > 0:
                     time.sleep(lag)
     except KeyboardInterrupt:
@@ -107,7 +120,7 @@ def run_tree(
         failure = Blame(tip.name, node_path(root, tip), forced_reason, sim_time, kind="run")
     elif not ok:
         failure = blame(root, sim_time)
-    return RunResult(
+    result = RunResult(
         status="SUCCESS" if ok else "FAILURE",
         sim_time=sim_time,
         wall_time=time.perf_counter() - start_wall,
@@ -117,3 +130,6 @@ def run_tree(
         commands_left_after_halt=left,
         seed=seed,
     )
+    if watch is not None:
+        watch.finish(result.to_json())
+    return result

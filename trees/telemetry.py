@@ -1,0 +1,185 @@
+"""The backend's sensor streams as ROS 2 messages, and the scalar signals in them.
+
+:class:`SensorSampler` reads every sensor a backend offers — wrist F/T and
+tool pose of each arm, finger joints, taxels and fingertip proximity of each
+gripper, point clouds of each camera — at a fixed rate of run time and turns
+each reading into a ROS 2 message (a plain dict that the CDR encoder takes).
+:func:`scalars` flattens a message, written or read back, into the named
+scalar signals that plots, the viewer and blame use (``/left/wrench.force.norm``),
+so a live run and its replay show the same signals under the same names.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from tactree.backend import Backend
+from tactree.perception.tactile_indicator import TAXEL_PITCH, indicator_norm
+
+__all__ = [
+    "Sample",
+    "SensorSampler",
+    "scalars",
+    "wrench_topic",
+    "tactile_topic",
+    "proximity_topic",
+    "finger_topic",
+    "PROXIMITY_RANGE",
+]
+
+PROXIMITY_RANGE = (0.0, 0.100)
+"""Range of the fingertip time-of-flight sensor [m] (VL6180X, §3.3.2)."""
+
+
+def wrench_topic(arm: str) -> str:
+    return f"/{arm}/wrench"
+
+
+def pose_topic(arm: str) -> str:
+    return f"/{arm}/tcp_pose"
+
+
+def finger_topic(gripper: str) -> str:
+    return f"/{gripper}/gripper/joint_states"
+
+
+def tactile_topic(gripper: str) -> str:
+    return f"/{gripper}/gripper/tactile"
+
+
+def proximity_topic(gripper: str) -> str:
+    return f"/{gripper}/gripper/proximity"
+
+
+def cloud_topic(camera: str) -> str:
+    return f"/{camera}/points"
+
+
+@dataclass(frozen=True)
+class Sample:
+    """One sensor reading as a ROS 2 message of type ``datatype`` on ``topic``."""
+
+    topic: str
+    datatype: str
+    message: dict[str, Any]
+
+
+def _header(t: float, frame: str) -> dict[str, Any]:
+    sec = math.floor(t)
+    return {"stamp": {"sec": int(sec), "nanosec": int(round((t - sec) * 1e9)) % 1_000_000_000}, "frame_id": frame}
+
+
+def _quaternion(rpy: tuple[float, float, float]) -> dict[str, float]:
+    r, p, y = (a / 2 for a in rpy)
+    cr, sr, cp, sp, cy, sy = math.cos(r), math.sin(r), math.cos(p), math.sin(p), math.cos(y), math.sin(y)
+    return {
+        "x": sr * cp * cy - cr * sp * sy,
+        "y": cr * sp * cy + sr * cp * sy,
+        "z": cr * cp * sy - sr * sp * cy,
+        "w": cr * cp * cy + sr * sp * sy,
+    }
+
+
+def _xyz(v: tuple[float, float, float]) -> dict[str, float]:
+    return {"x": float(v[0]), "y": float(v[1]), "z": float(v[2])}
+
+
+class SensorSampler:
+    """Reads a backend's sensors every ``period`` [s] of run time (point clouds every ``cloud_period``)."""
+
+    def __init__(self, backend: Backend, period: float = 0.02, cloud_period: float = 1.0) -> None:
+        self.backend = backend
+        self.period = period
+        self.cloud_period = cloud_period
+        self._next = -math.inf
+        self._next_cloud = -math.inf
+
+    def sample(self, t: float) -> list[Sample]:
+        """The readings due at run time ``t`` (empty between sampling instants)."""
+        out: list[Sample] = []
+        if t + 1e-9 >= self._next:
+            self._next = t + self.period
+            out.extend(self._fast(t))
+        if self.backend.cameras and t + 1e-9 >= self._next_cloud:
+            self._next_cloud = t + self.cloud_period
+            out.extend(Sample(cloud_topic(name), "sensor_msgs/PointCloud2", _cloud(cam.point_cloud(), t)) for name, cam in self.backend.cameras.items())
+        return out
+
+    def _fast(self, t: float) -> Iterator[Sample]:
+        for name, arm in self.backend.arms.items():
+            wrench, pose = arm.wrench(), arm.pose()
+            yield Sample(wrench_topic(name), "geometry_msgs/WrenchStamped",
+                         {"header": _header(t, "world"), "wrench": {"force": _xyz(wrench.force), "torque": _xyz(wrench.torque)}})
+            yield Sample(pose_topic(name), "geometry_msgs/PoseStamped",
+                         {"header": _header(t, "world"), "pose": {"position": _xyz(pose.p_world), "orientation": _quaternion(pose.rpy_world)}})
+        for name, gripper in self.backend.grippers.items():
+            half = gripper.width() / 2
+            yield Sample(finger_topic(name), "sensor_msgs/JointState",
+                         {"header": _header(t, name), "name": [f"{name}_finger_left", f"{name}_finger_right"],
+                          "position": [half, half], "velocity": [], "effort": []})
+            taxels = np.asarray(gripper.tactile(), dtype=float)
+            yield Sample(tactile_topic(name), "tactree_msgs/TactileArray",
+                         {"header": _header(t, f"{name}_finger"), "rows": taxels.shape[0], "cols": taxels.shape[1], "pitch": TAXEL_PITCH,
+                          "voltages": taxels.ravel().tolist(), "indicator": indicator_norm(taxels)})
+            distance = gripper.proximity()
+            yield Sample(proximity_topic(name), "sensor_msgs/Range",
+                         {"header": _header(t, f"{name}_fingertip"), "radiation_type": 1, "field_of_view": 0.44,
+                          "min_range": PROXIMITY_RANGE[0], "max_range": PROXIMITY_RANGE[1],
+                          "range": math.inf if distance is None else float(distance)})
+
+
+def _cloud(points: np.ndarray, t: float) -> dict[str, Any]:
+    pts = np.ascontiguousarray(points, dtype="<f4").reshape(-1, 3)
+    fields = [{"name": axis, "offset": 4 * i, "datatype": 7, "count": 1} for i, axis in enumerate("xyz")]
+    return {"header": _header(t, "world"), "height": 1, "width": len(pts), "fields": fields, "is_bigendian": False,
+            "point_step": 12, "row_step": 12 * len(pts), "data": pts.tobytes(), "is_dense": True}
+
+
+def _get(msg: Any, name: str) -> Any:
+    return msg[name] if isinstance(msg, dict) else getattr(msg, name)
+
+
+def _vec(prefix: str, v: Any) -> dict[str, float]:
+    return {f"{prefix}.{axis}": float(_get(v, axis)) for axis in "xyz"}
+
+
+def _wrench(msg: Any) -> dict[str, float]:
+    w = _get(msg, "wrench")
+    out = {**_vec("force", _get(w, "force")), **_vec("torque", _get(w, "torque"))}
+    out["force.norm"] = math.sqrt(out["force.x"] ** 2 + out["force.y"] ** 2 + out["force.z"] ** 2)
+    return out
+
+
+def _range(msg: Any) -> dict[str, float]:
+    value = float(_get(msg, "range"))
+    return {"range": value if math.isfinite(value) else math.nan}
+
+
+def _posterior(msg: Any) -> dict[str, float]:
+    out = {f"p.{s}": float(p) for s, p in zip(_get(msg, "states"), _get(msg, "probabilities"), strict=True)}
+    out["most_likely"] = float(_get(msg, "most_likely"))
+    return out
+
+
+_FLATTEN: dict[str, Callable[[Any], dict[str, float]]] = {
+    "geometry_msgs/WrenchStamped": _wrench,
+    "geometry_msgs/PoseStamped": lambda m: _vec("position", _get(_get(m, "pose"), "position")),
+    "sensor_msgs/JointState": lambda m: {f"position.{n}": float(p) for n, p in zip(_get(m, "name"), _get(m, "position"), strict=False)},
+    "sensor_msgs/Range": _range,
+    "tactree_msgs/TactileArray": lambda m: {"indicator": float(_get(m, "indicator")), "voltage_max": float(max(_get(m, "voltages"), default=0.0))},
+    "tactree_msgs/HmmPosterior": _posterior,
+    "tactree_msgs/Gain": lambda m: {"gain": float(_get(m, "gain"))},
+}
+
+
+def scalars(topic: str, datatype: str, message: Any) -> dict[str, float]:
+    """The message's scalar signals, named ``TOPIC.FIELD`` (nothing for point clouds)."""
+    flatten = _FLATTEN.get(datatype)
+    if flatten is None:
+        return {}
+    return {f"{topic}.{field}": value for field, value in flatten(message).items()}

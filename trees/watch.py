@@ -1,0 +1,88 @@
+"""Watching a run: one pass per tick over the tree and the sensors, shared by every consumer.
+
+The runner calls :class:`RunWatch` after each tick; it computes the tick's
+:class:`Frame` once (tree changes from :class:`~tactree.trees.monitor.TreeMonitor`,
+due sensor samples from :class:`~tactree.trees.telemetry.SensorSampler`) and
+hands it to each :class:`RunObserver`: the MCAP log, the live terminal view,
+the live web viewer. With no observers the runner does none of this.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any, Protocol
+
+import py_trees
+
+from tactree.backend import Backend
+from tactree.trees.model import Spec
+from tactree.trees.monitor import TickChanges, TreeMonitor, node_table
+from tactree.trees.render import render_dot
+from tactree.trees.telemetry import Sample, SensorSampler
+
+__all__ = ["TreeInfo", "Frame", "RunObserver", "RunWatch"]
+
+
+@dataclass(frozen=True)
+class TreeInfo:
+    """The tree once, at the start of a run: what the log's ``/tactree/tree`` record holds."""
+
+    spec: str
+    name: str
+    cell: str
+    backend: str
+    seed: int | None
+    rate: float
+    nodes: list[dict[str, Any]]
+    dot: str
+    wall_start: float
+
+    def to_json(self) -> dict[str, Any]:
+        return dict(self.__dict__)
+
+
+@dataclass(frozen=True)
+class Frame:
+    """One tick as the observers see it: run time ``t`` [s], wall time [s since the epoch]."""
+
+    tick: int
+    t: float
+    wall: float
+    changes: TickChanges
+    samples: list[Sample] = field(default_factory=list)
+
+
+class RunObserver(Protocol):
+    def start(self, tree: TreeInfo) -> None: ...
+    def frame(self, frame: Frame) -> None: ...
+    def finish(self, result: dict[str, Any]) -> None: ...
+
+
+class RunWatch:
+    """Feeds ``observers`` the frames of a run of ``spec`` compiled to ``root`` on ``backend``."""
+
+    def __init__(self, spec: Spec, root: py_trees.behaviour.Behaviour, backend: Backend, observers: Sequence[RunObserver],
+                 rate: float = 50.0, seed: int | None = None, sensor_period: float = 0.02) -> None:
+        self.observers = list(observers)
+        self.backend = backend
+        self.info = TreeInfo(spec=spec.file, name=spec.name, cell=spec.cell.name, backend=backend.name, seed=seed, rate=rate,
+                             nodes=node_table(spec.tree), dot=render_dot(spec), wall_start=time.time())
+        self._monitor = TreeMonitor(root)
+        self._sampler = SensorSampler(backend, period=sensor_period)
+
+    def start(self) -> None:
+        for o in self.observers:
+            o.start(self.info)
+
+    def after_tick(self, tick: int) -> None:
+        t = self.backend.clock.now()
+        frame = Frame(tick, t, time.time(), self._monitor.changes(), self._sampler.sample(t))
+        for o in self.observers:
+            o.frame(frame)
+
+    def finish(self, result: dict[str, Any]) -> None:
+        self._monitor.close()
+        for o in self.observers:
+            o.finish(result)
