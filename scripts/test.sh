@@ -4,7 +4,7 @@
 set -uo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$here"
-bash scripts/bootstrap.sh || exit 1
+bash scripts/bootstrap.sh test || exit 1
 .venv/bin/ruff check tactree trees skills perception planners sim bench tests || exit 1
 .venv/bin/python -m pytest "$@"
 rc=$?

@@ -127,17 +127,18 @@ class TreeMonitor:
             if isinstance(b, (Guarded, ConditionBehaviour)):
                 self._guarded.append((i, b))
         self._chains = [(i, outer[i], inner.get(i, outer[i])) for i in sorted(outer)]
-        self._last_state: dict[int, tuple[str, str]] = {}
+        self._last_state: dict[int, tuple[py_trees.common.Status, str]] = {}
         self._last_guard: dict[int, object] = {}
         py_trees.blackboard.Blackboard.enable_activity_stream(maximum_size=100_000)
 
     def changes(self) -> TickChanges:
         status = []
+        last_state = self._last_state
         for i, top, core in self._chains:
-            state = (top.status.value, top.feedback_message or core.feedback_message)
-            if self._last_state.get(i) != state:
-                self._last_state[i] = state
-                status.append([i, state[0], state[1]])
+            state = (top.status, top.feedback_message or core.feedback_message)
+            if last_state.get(i) != state:
+                last_state[i] = state
+                status.append([i, state[0].value, state[1]])
         evals: list[list[Any]] = []
         for i, b in self._guarded:
             last = b.last  # type: ignore[attr-defined]
@@ -146,7 +147,12 @@ class TreeMonitor:
             self._last_guard[i] = last
             pairs: list[tuple[str, GuardResult]] = last if isinstance(last, list) else [(f"cond:{b.guard.name}", last)]  # type: ignore[attr-defined]
             for name, r in pairs:
-                evals.append([i, name, r.ok, jsonable(r.value), jsonable(r.threshold), r.message])
+                value, threshold = r.value, r.threshold
+                if type(value) is not float:
+                    value = jsonable(value)
+                if type(threshold) is not float:
+                    threshold = jsonable(threshold)
+                evals.append([i, name, r.ok, value, threshold, r.message])
         return TickChanges(status, evals, self._writes())
 
     @staticmethod

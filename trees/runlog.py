@@ -32,6 +32,7 @@ from mcap.writer import CompressionType, Writer
 from mcap_ros2._dynamic import serialize_dynamic
 
 from tactree.errors import TactreeError
+from tactree.trees.cdr import FAST_ENCODERS
 from tactree.trees.msgdefs import json_schema, ros2_schema
 from tactree.trees.telemetry import Sample
 from tactree.trees.watch import Frame, TreeInfo
@@ -84,7 +85,8 @@ class McapRunLog:
             encoder = self._encoders.get(sample.datatype)
             text = ros2_schema(sample.datatype)
             if encoder is None:
-                encoder = self._encoders[sample.datatype] = serialize_dynamic(sample.datatype, text)[sample.datatype]
+                encoder = FAST_ENCODERS.get(sample.datatype) or serialize_dynamic(sample.datatype, text)[sample.datatype]
+                self._encoders[sample.datatype] = encoder
             schema_id = self._writer.register_schema(sample.datatype, SchemaEncoding.ROS2, text.encode())
             entry = self._ros[sample.topic] = (self._writer.register_channel(sample.topic, MessageEncoding.CDR, schema_id), encoder)
         return entry

@@ -70,8 +70,8 @@ class Sample:
 
 
 def _header(t: float, frame: str) -> dict[str, Any]:
-    sec = math.floor(t)
-    return {"stamp": {"sec": int(sec), "nanosec": int(round((t - sec) * 1e9)) % 1_000_000_000}, "frame_id": frame}
+    sec, nanosec = divmod(round(t * 1e9), 1_000_000_000)  # the same rounding as the log's log_time
+    return {"stamp": {"sec": sec, "nanosec": nanosec}, "frame_id": frame}
 
 
 def _quaternion(rpy: tuple[float, float, float]) -> dict[str, float]:

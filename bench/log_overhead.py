@@ -1,0 +1,81 @@
+"""Per-tick cost of the run log: the 100-node benchmark tree ticked with logging off and on.
+
+The tree is ``tick_overhead.py``'s (a parallel over sequences of 7
+``force_below`` guards and a running ``wait``; every node ticked every tick,
+so 77 guard evaluations per tick are logged). "Off" is ``run_tree`` with no
+observer; "on" writes the full MCAP run log of :mod:`tactree.trees.runlog` —
+tree statuses, every guard evaluation with its value, blackboard writes, and
+the dryrun backend's sensor streams (wrench and pose of both arms, finger
+joints, 6×2 taxels and proximity of the gripper, CDR-encoded, every tick at
+50 Hz; the board point cloud at 1 Hz), zstd-compressed chunks flushed every
+0.25 s. Runs alternate; medians of the repeats are reported.
+
+    .venv/bin/python bench/log_overhead.py [--ticks 1000] [--repeats 11]
+
+Goal (issue 3): logging on ≤ 1.5 × the tick time with logging off.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import statistics
+import sys
+import tempfile
+from pathlib import Path
+
+import tactree
+from tactree.sim.dryrun import DryrunBackend
+from tactree.trees.runlog import McapRunLog
+from tactree.trees.runner import run_tree
+from tactree.trees.watch import RunWatch
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from tick_overhead import GUARDS_PER_SEQUENCE, PERIOD, spec_text  # noqa: E402 - a sibling script
+
+NODES = 100
+
+
+def timed_run(spec: tactree.Spec, ticks: int, log: Path | None) -> tuple[float, int]:
+    """Wall time of ``ticks`` ticks (and the log's size in bytes, 0 without one)."""
+    tactree.clear_blackboard()
+    backend = DryrunBackend(spec.cell)
+    root = tactree.compile(spec, backend)
+    watch = RunWatch(spec, root, backend, [McapRunLog(log)], rate=1 / PERIOD) if log is not None else None
+    result = run_tree(root, backend, rate=1.0 / PERIOD, max_time=ticks * PERIOD - PERIOD / 2, watch=watch)
+    if result.ticks != ticks:
+        raise RuntimeError(f"expected {ticks} ticks, ran {result.ticks}")
+    return result.wall_time, log.stat().st_size if log is not None else 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--ticks", type=int, default=1000)
+    parser.add_argument("--repeats", type=int, default=11)
+    args = parser.parse_args(argv)
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "bench.yaml"
+        path.write_text(spec_text((NODES - 1) // (GUARDS_PER_SEQUENCE + 2)))
+        spec = tactree.load(path)
+        log = Path(tmp) / "bench.mcap"
+        timed_run(spec, 20, None)
+        timed_run(spec, 20, log)
+        off, on, size = [], [], 0
+        for _ in range(args.repeats):
+            off.append(timed_run(spec, args.ticks, None)[0])
+            wall, size = timed_run(spec, args.ticks, log)
+            on.append(wall)
+    nodes = len(spec.tree.walk())
+    t_off, t_on = statistics.median(off) / args.ticks * 1e6, statistics.median(on) / args.ticks * 1e6
+    print(f"{nodes} nodes, {args.ticks} ticks per run, median of {args.repeats} alternating runs")
+    print("| logging | µs per tick | ratio |")
+    print("|---|---:|---:|")
+    print(f"| off | {t_off:.0f} | 1.00 |")
+    print(f"| on (MCAP, sensors every tick) | {t_on:.0f} | {t_on / t_off:.2f} |")
+    print(f"log size: {size / 1e3:.0f} kB for {args.ticks} ticks ({size / args.ticks:.0f} B per tick)")
+    print(f"python {sys.version.split()[0]}, {os.cpu_count()} CPUs")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,88 @@
+"""Sensor samples: ROS 2 messages that encode and decode with their schemas, and their scalar signals."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from mcap_ros2._dynamic import generate_dynamic, serialize_dynamic
+
+import tactree
+from tactree.backends import create_backend
+from tactree.perception.tactile_indicator import indicator_norm
+from tactree.trees.msgdefs import ROS2_TYPES, ros2_schema
+from tactree.trees.telemetry import SensorSampler, scalars
+
+
+@pytest.fixture
+def backend(write_spec):
+    world = create_backend("dryrun", tactree.load(write_spec("tactree: 1\nname: s\ntree:\n  skill: wait\n  duration: 0.1s\n")), 0)
+    yield world
+    world.close()
+
+
+def _roundtrip(datatype: str, message: dict) -> object:
+    schema = ros2_schema(datatype)
+    data = serialize_dynamic(datatype, schema)[datatype](message)
+    return generate_dynamic(datatype, schema)[datatype](data)
+
+
+def test_the_sampler_reads_every_sensor_of_the_backend(backend) -> None:
+    samples = SensorSampler(backend).sample(0.0)
+    topics = {s.topic: s.datatype for s in samples}
+    for arm in backend.arms:
+        assert topics[f"/{arm}/wrench"] == "geometry_msgs/WrenchStamped"
+        assert topics[f"/{arm}/tcp_pose"] == "geometry_msgs/PoseStamped"
+    for gripper in backend.grippers:
+        assert topics[f"/{gripper}/gripper/joint_states"] == "sensor_msgs/JointState"
+        assert topics[f"/{gripper}/gripper/tactile"] == "tactree_msgs/TactileArray"
+        assert topics[f"/{gripper}/gripper/proximity"] == "sensor_msgs/Range"
+    for camera in backend.cameras:
+        assert topics[f"/{camera}/points"] == "sensor_msgs/PointCloud2"
+
+
+def test_samples_round_trip_through_cdr_with_the_values_read(backend) -> None:
+    for sample in SensorSampler(backend).sample(1.25):
+        decoded = _roundtrip(sample.datatype, sample.message)
+        assert decoded.header.stamp.sec == 1 and decoded.header.stamp.nanosec == 250_000_000
+        assert scalars(sample.topic, sample.datatype, decoded) == pytest.approx(scalars(sample.topic, sample.datatype, sample.message), nan_ok=True, rel=1e-6)
+        if sample.datatype == "sensor_msgs/PointCloud2":
+            points = np.frombuffer(bytes(decoded.data), dtype="<f4").reshape(-1, 3)
+            assert np.allclose(points, backend.cameras["board"].point_cloud(), atol=1e-6)
+        if sample.datatype == "tactree_msgs/TactileArray":
+            taxels = backend.grippers["left"].tactile()
+            assert (decoded.rows, decoded.cols) == taxels.shape
+            assert decoded.indicator == pytest.approx(indicator_norm(taxels))
+
+
+def test_sampling_follows_the_period_of_run_time(backend) -> None:
+    sampler = SensorSampler(backend, period=0.1, cloud_period=1.0)
+    batches = [sampler.sample(k * 0.02) for k in range(100)]  # 2 s of 20 ms ticks
+    assert sum(any(s.topic == "/left/wrench" for s in b) for b in batches) == 20
+    assert sum(any(s.datatype == "sensor_msgs/PointCloud2" for s in b) for b in batches) == 2
+
+
+def test_every_ros2_type_round_trips_and_flattens() -> None:
+    header = {"stamp": {"sec": 2, "nanosec": 5}, "frame_id": "f"}
+    messages = {
+        "tactree_msgs/HmmPosterior": {"header": header, "model": "index", "states": ["open", "closing", "holding"],
+                                      "probabilities": [0.1, 0.7, 0.2], "most_likely": 1},
+        "tactree_msgs/Gain": {"header": header, "name": "alpha", "gain": 0.42},
+        "sensor_msgs/Range": {"header": header, "radiation_type": 1, "field_of_view": 0.4, "min_range": 0.0, "max_range": 0.1, "range": math.inf},
+    }
+    for datatype, message in messages.items():
+        decoded = _roundtrip(datatype, message)
+        assert decoded.header.frame_id == "f"
+    assert scalars("/hmm", "tactree_msgs/HmmPosterior", _roundtrip("tactree_msgs/HmmPosterior", messages["tactree_msgs/HmmPosterior"])) == pytest.approx(
+        {"/hmm.p.open": 0.1, "/hmm.p.closing": 0.7, "/hmm.p.holding": 0.2, "/hmm.most_likely": 1.0})
+    assert scalars("/g", "tactree_msgs/Gain", messages["tactree_msgs/Gain"]) == {"/g.gain": 0.42}
+    assert math.isnan(scalars("/p", "sensor_msgs/Range", messages["sensor_msgs/Range"])["/p.range"])
+    assert set(ROS2_TYPES) >= {"sensor_msgs/JointState", "geometry_msgs/WrenchStamped", "sensor_msgs/PointCloud2", "tactree_msgs/TactileArray",
+                               "tactree_msgs/HmmPosterior", "tactree_msgs/Gain"}
+
+
+def test_wrench_scalars_include_the_force_norm() -> None:
+    msg = {"header": {}, "wrench": {"force": {"x": 3.0, "y": 4.0, "z": 12.0}, "torque": {"x": 0.0, "y": 0.0, "z": 0.0}}}
+    assert scalars("/left/wrench", "geometry_msgs/WrenchStamped", msg)["/left/wrench.force.norm"] == pytest.approx(13.0)
+
