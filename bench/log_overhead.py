@@ -11,6 +11,7 @@ joints, 6×2 taxels and proximity of the gripper, CDR-encoded, every tick at
 0.25 s. Runs alternate; medians of the repeats are reported.
 
     .venv/bin/python bench/log_overhead.py [--ticks 1000] [--repeats 11]
+    .venv/bin/python bench/log_overhead.py --instructions     # + callgrind counts, ~3 min
 
 Goal (issue 3): logging on ≤ 1.5 × the tick time with logging off.
 """
@@ -31,6 +32,7 @@ from tactree.trees.runner import run_tree
 from tactree.trees.watch import RunWatch
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+from callgrind import instructions  # noqa: E402 - a sibling script
 from tick_overhead import GUARDS_PER_SEQUENCE, PERIOD, spec_text  # noqa: E402 - a sibling script
 
 NODES = 100
@@ -48,15 +50,32 @@ def timed_run(spec: tactree.Spec, ticks: int, log: Path | None) -> tuple[float, 
     return result.wall_time, log.stat().st_size if log is not None else 0
 
 
+def _load(tmp: str) -> tactree.Spec:
+    path = Path(tmp) / "bench.yaml"
+    path.write_text(spec_text((NODES - 1) // (GUARDS_PER_SEQUENCE + 2)))
+    return tactree.load(path)
+
+
+def _tick_instructions(variant: str, ticks: int) -> int:
+    """Instructions of ``ticks`` ticks: a long run minus a short one, so start-up cancels."""
+    base = 20
+    count = [instructions(__file__, "--one", variant, "--ticks", str(n)) for n in (base + ticks, base)]
+    return count[0] - count[1]
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--ticks", type=int, default=1000)
     parser.add_argument("--repeats", type=int, default=11)
+    parser.add_argument("--instructions", action="store_true", help="also count instructions under callgrind")
+    parser.add_argument("--one", choices=("off", "on"), help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
+    if args.one:
+        with tempfile.TemporaryDirectory() as tmp:
+            timed_run(_load(tmp), args.ticks, Path(tmp) / "one.mcap" if args.one == "on" else None)
+        return 0
     with tempfile.TemporaryDirectory() as tmp:
-        path = Path(tmp) / "bench.yaml"
-        path.write_text(spec_text((NODES - 1) // (GUARDS_PER_SEQUENCE + 2)))
-        spec = tactree.load(path)
+        spec = _load(tmp)
         log = Path(tmp) / "bench.mcap"
         timed_run(spec, 20, None)
         timed_run(spec, 20, log)
@@ -73,6 +92,10 @@ def main(argv: list[str] | None = None) -> int:
     print(f"| off | {t_off:.0f} | 1.00 |")
     print(f"| on (MCAP, sensors every tick) | {t_on:.0f} | {t_on / t_off:.2f} |")
     print(f"log size: {size / 1e3:.0f} kB for {args.ticks} ticks ({size / args.ticks:.0f} B per tick)")
+    if args.instructions:
+        ticks = 200
+        off_i, on_i = _tick_instructions("off", ticks), _tick_instructions("on", ticks)
+        print(f"instructions per tick ({ticks} ticks, callgrind): off {off_i / ticks:.0f}, on {on_i / ticks:.0f}, ratio {on_i / off_i:.3f}")
     print(f"python {sys.version.split()[0]}, {os.cpu_count()} CPUs")
     return 0
 

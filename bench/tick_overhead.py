@@ -22,7 +22,6 @@ from __future__ import annotations
 import argparse
 import os
 import statistics
-import subprocess
 import sys
 import tempfile
 import time
@@ -30,6 +29,7 @@ from importlib import metadata
 from pathlib import Path
 
 import py_trees
+from callgrind import instructions
 
 import tactree
 from tactree.context import RunContext
@@ -134,19 +134,7 @@ def _one(variant: str, nodes: int, ticks: int) -> None:
 
 def _count(variant: str, nodes: int, ticks: int) -> int:
     """Instructions of a whole process that builds ``variant`` and ticks it ``ticks`` times."""
-    with tempfile.TemporaryDirectory() as tmp:
-        out = Path(tmp) / "callgrind.out"
-        cmd = [
-            "valgrind", "--tool=callgrind", f"--callgrind-out-file={out}",
-            sys.executable, __file__, "--one", variant, "--nodes", str(nodes), "--ticks", str(ticks),
-        ]
-        proc = subprocess.run(cmd, capture_output=True, text=True, check=False)
-        if proc.returncode != 0:
-            raise RuntimeError(proc.stderr[-2000:])
-        for line in out.read_text().splitlines():
-            if line.startswith(("summary:", "totals:")):
-                return int(line.split()[1])
-    raise RuntimeError("callgrind wrote no totals")
+    return instructions(__file__, "--one", variant, "--nodes", str(nodes), "--ticks", str(ticks))
 
 
 def _instructions(variant: str, nodes: int, ticks: int) -> int:

@@ -105,9 +105,18 @@ def default_log_path(spec: Path, seed: int | None) -> Path:
     return path
 
 
-def _serve(server: Any, what: str) -> None:
-    """Serve until Ctrl-C."""
+def _open_page(url: str) -> None:
+    import webbrowser
+
+    if not webbrowser.open(url):
+        err.print(f"no web browser to open; go to {url}")
+
+
+def _serve(server: Any, what: str, open_browser: bool = False) -> None:
+    """Serve until Ctrl-C (opening the page in the default browser if asked)."""
     out.print(f"viewer: {server.url}  ({what}; Ctrl-C to stop)")
+    if open_browser:
+        _open_page(server.url)
     try:
         server.httpd.serve_forever()
     except KeyboardInterrupt:
@@ -140,6 +149,7 @@ def run(
     host: Annotated[str, typer.Option("--host", help="viewer address (other than loopback only when asked)")] = "127.0.0.1",
     port: Annotated[int, typer.Option("--port", help="viewer port (0: any free one)", min=0, max=65535)] = 8765,
     pace: Annotated[float | None, typer.Option("--pace", help="run a simulation at this multiple of real time [default: 1 with --view, else as fast as possible]", min=0.001)] = None,
+    open_browser: Annotated[bool, typer.Option("--open", help="open the viewer in the default web browser")] = False,
 ) -> None:
     """Run a spec to its end; exit 0 on SUCCESS, 1 on FAILURE, 2 on an invalid spec."""
     import tactree
@@ -160,6 +170,8 @@ def run(
         observers.append(feed)
         server.start()
         out.print(f"viewer: {server.url}")
+        if open_browser:
+            _open_page(server.url)
     result = _guarded(lambda: tactree.run(spec, backend=chosen, seed=seed, rate=rate, max_time=max_time, log=log_path,
                                           observers=observers, pace=pace if pace is not None else (1.0 if view else None)))
     data = {"spec": str(spec), "backend": chosen, "log": str(log_path) if log_path else None, **result.to_json()}
@@ -198,6 +210,7 @@ def view(
     logs: Annotated[list[Path], typer.Argument(help="run logs (.mcap), or folders of them")],
     host: Annotated[str, typer.Option("--host", help="address to listen on (other than loopback only when asked)")] = "127.0.0.1",
     port: Annotated[int, typer.Option("--port", help="port (0: any free one)", min=0, max=65535)] = 8765,
+    open_browser: Annotated[bool, typer.Option("--open", help="open the viewer in the default web browser")] = False,
 ) -> None:
     """Serve the web viewer for recorded runs; a log that cannot be read shows as an error page."""
     files = [f for p in logs for f in (sorted(p.glob("*.mcap")) if p.is_dir() else [p])]
@@ -209,7 +222,7 @@ def view(
         entry = server.add_log(f)
         if entry.error:
             err.print(f"error: {entry.error}", markup=False)
-    _serve(server, f"{len(files)} run log{'s' if len(files) != 1 else ''}")
+    _serve(server, f"{len(files)} run log{'s' if len(files) != 1 else ''}", open_browser)
 
 
 @app.command()
@@ -217,12 +230,13 @@ def replay(
     log: Annotated[Path, typer.Argument(help="run log (.mcap)")],
     host: Annotated[str, typer.Option("--host", help="address to listen on (other than loopback only when asked)")] = "127.0.0.1",
     port: Annotated[int, typer.Option("--port", help="port (0: any free one)", min=0, max=65535)] = 8765,
+    open_browser: Annotated[bool, typer.Option("--open", help="open the viewer in the default web browser")] = False,
 ) -> None:
     """Open a recorded run in the web viewer, with a timeline to scrub through it."""
     _read(log)
     server = _viewer(host, port)
     server.add_log(log)
-    _serve(server, f"replaying {log}")
+    _serve(server, f"replaying {log}", open_browser)
 
 
 @app.command("blame")

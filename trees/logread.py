@@ -25,6 +25,8 @@ from tactree.trees.telemetry import Sample
 
 __all__ = ["LogError", "read_log"]
 
+_MAGIC = b"\x89MCAP0\r\n"
+
 
 class LogError(TactreeError):
     """A run log that cannot be read (exit code 2 on the command line)."""
@@ -90,6 +92,8 @@ def read_log(path: str | Path) -> RunRecord:
         raise LogError(f"{path}: not an MCAP file (it does not start with the MCAP magic bytes)") from None
     except (EndOfFile, struct.error, CRCValidationError, McapError) as exc:
         cut = "cut off" if isinstance(exc, (EndOfFile, struct.error)) else f"corrupt ({exc})"
+        if size < len(_MAGIC) and not _MAGIC.startswith(path.read_bytes()):
+            raise LogError(f"{path}: not an MCAP file (it does not start with the MCAP magic bytes)") from None
         if tree is None:
             raise LogError(f"{path}: {cut} before the tree record: not a complete run log") from None
     finally:

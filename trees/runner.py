@@ -11,6 +11,7 @@ started) and then every actuator is stopped.
 
 from __future__ import annotations
 
+import threading
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -76,7 +77,9 @@ def run_tree(
         raise ValueError("tick rate must be positive")
     period = 1.0 / rate
     tree = py_trees.trees.BehaviourTree(root)
-    tree.setup(timeout=15.0)
+    # py_trees enforces a setup timeout with a signal, which only the main thread may install
+    main = threading.current_thread() is threading.main_thread()
+    tree.setup(timeout=15.0 if main else py_trees.common.Duration.INFINITE)
     start_wall = time.perf_counter()
     ticks = 0
     stopped_by = "tree"

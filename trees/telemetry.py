@@ -69,9 +69,13 @@ class Sample:
     message: dict[str, Any]
 
 
-def _header(t: float, frame: str) -> dict[str, Any]:
+def _stamp(t: float) -> dict[str, int]:
     sec, nanosec = divmod(round(t * 1e9), 1_000_000_000)  # the same rounding as the log's log_time
-    return {"stamp": {"sec": sec, "nanosec": nanosec}, "frame_id": frame}
+    return {"sec": sec, "nanosec": nanosec}
+
+
+def _header(stamp: dict[str, int], frame: str) -> dict[str, Any]:
+    return {"stamp": stamp, "frame_id": frame}
 
 
 def _quaternion(rpy: tuple[float, float, float]) -> dict[str, float]:
@@ -111,32 +115,34 @@ class SensorSampler:
         return out
 
     def _fast(self, t: float) -> Iterator[Sample]:
+        stamp = _stamp(t)  # one stamp shared by the tick's messages
         for name, arm in self.backend.arms.items():
             wrench, pose = arm.wrench(), arm.pose()
             yield Sample(wrench_topic(name), "geometry_msgs/WrenchStamped",
-                         {"header": _header(t, "world"), "wrench": {"force": _xyz(wrench.force), "torque": _xyz(wrench.torque)}})
+                         {"header": _header(stamp, "world"), "wrench": {"force": _xyz(wrench.force), "torque": _xyz(wrench.torque)}})
             yield Sample(pose_topic(name), "geometry_msgs/PoseStamped",
-                         {"header": _header(t, "world"), "pose": {"position": _xyz(pose.p_world), "orientation": _quaternion(pose.rpy_world)}})
+                         {"header": _header(stamp, "world"), "pose": {"position": _xyz(pose.p_world), "orientation": _quaternion(pose.rpy_world)}})
         for name, gripper in self.backend.grippers.items():
             half = gripper.width() / 2
             yield Sample(finger_topic(name), "sensor_msgs/JointState",
-                         {"header": _header(t, name), "name": [f"{name}_finger_left", f"{name}_finger_right"],
+                         {"header": _header(stamp, name), "name": [f"{name}_finger_left", f"{name}_finger_right"],
                           "position": [half, half], "velocity": [], "effort": []})
-            taxels = np.asarray(gripper.tactile(), dtype=float)
+            taxels = np.asarray(gripper.tactile(), dtype=np.float32).astype(float)  # float32 on the wire: live = replay
             yield Sample(tactile_topic(name), "tactree_msgs/TactileArray",
-                         {"header": _header(t, f"{name}_finger"), "rows": taxels.shape[0], "cols": taxels.shape[1], "pitch": TAXEL_PITCH,
+                         {"header": _header(stamp, f"{name}_finger"), "rows": taxels.shape[0], "cols": taxels.shape[1], "pitch": TAXEL_PITCH,
                           "voltages": taxels.ravel().tolist(), "indicator": indicator_norm(taxels)})
             distance = gripper.proximity()
             yield Sample(proximity_topic(name), "sensor_msgs/Range",
-                         {"header": _header(t, f"{name}_fingertip"), "radiation_type": 1, "field_of_view": 0.44,
+                         {"header": _header(stamp, f"{name}_fingertip"), "radiation_type": 1, "field_of_view": 0.44,
                           "min_range": PROXIMITY_RANGE[0], "max_range": PROXIMITY_RANGE[1],
-                          "range": math.inf if distance is None else float(distance)})
+                          "range": math.inf if distance is None else float(np.float32(distance))})
 
 
 def _cloud(points: np.ndarray, t: float) -> dict[str, Any]:
+    stamp = _stamp(t)
     pts = np.ascontiguousarray(points, dtype="<f4").reshape(-1, 3)
     fields = [{"name": axis, "offset": 4 * i, "datatype": 7, "count": 1} for i, axis in enumerate("xyz")]
-    return {"header": _header(t, "world"), "height": 1, "width": len(pts), "fields": fields, "is_bigendian": False,
+    return {"header": _header(stamp, "world"), "height": 1, "width": len(pts), "fields": fields, "is_bigendian": False,
             "point_step": 12, "row_step": 12 * len(pts), "data": pts.tobytes(), "is_dense": True}
 
 

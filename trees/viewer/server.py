@@ -108,7 +108,9 @@ class ViewerServer:
         self._thread.start()
 
     def close(self) -> None:
-        self.httpd.shutdown()
+        if self._thread is not None:  # shutdown() waits for a serve_forever() that must have started
+            self.httpd.shutdown()
+            self._thread = None
         self.httpd.server_close()
 
     def run_payload(self, run: _Run) -> dict[str, Any]:
@@ -186,7 +188,7 @@ def _handler_for(server: ViewerServer) -> type[BaseHTTPRequestHandler]:
                     self._json(HTTPStatus.UNPROCESSABLE_ENTITY if run.error else HTTPStatus.OK, payload)
                 elif parts[3:] == ["events"] and run.live is not None:
                     since = parse_qs(url.query).get("since", ["0"])[0]
-                    self._events(run.live, int(since) if since.isdigit() else 0)
+                    self._events(run.live, int(since) if since.isascii() and since.isdigit() else 0)
                 else:
                     self._not_found()
             else:
@@ -210,9 +212,13 @@ def _handler_for(server: ViewerServer) -> type[BaseHTTPRequestHandler]:
                 while True:
                     live.wait_beyond(since, timeout=10.0)
                     record, finished = live.snapshot(since)
+                    if record is None and finished:  # the run ended before it started
+                        self.wfile.write(b"event: end\ndata: {}\n\n")
+                        self.wfile.flush()
+                        return
                     if record is not None and (record["frames"] or finished):
                         frames = record["frames"][:_MAX_FRAMES_PER_EVENT]
-                        since += len(frames)
+                        since = min(since, record["frame_count"]) + len(frames)
                         done = finished and since >= record["frame_count"]
                         batch = {"frames": frames, "frame_count": since, "result": record["result"] if done else None}
                         self.wfile.write(b"data: " + json.dumps(batch, default=str).encode() + b"\n\n")

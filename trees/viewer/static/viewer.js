@@ -22,6 +22,7 @@
   const CHECKPOINT = 128;
   const DEFAULT_SIGNAL = /\.force\.norm$|tactile\.indicator$|\/hmm|\.p\.|\.gain$/;
   const PLOT_REDRAW_MS = 150; // at most this often the plots' curves are redrawn while data streams in
+  const PLOTS_PER_FRAME = 2; // curves redrawn in one animation frame, at most
   const HASH_MS = 400;
   const SHAPES = new Set(["path", "polygon", "ellipse", "polyline", "rect", "circle"]);
 
@@ -29,7 +30,8 @@
 
   // first of all: no exception may leave a blank page
   window.addEventListener("error", (e) => {
-    showError(`error in the viewer: ${e.message}` + (e.filename ? ` (${e.filename.split("/").pop()}:${e.lineno})` : ""));
+    const msg = (e.error && e.error.message) || e.message || "unknown error";
+    showError(msg + (e.filename ? ` (${e.filename.split("/").pop()}:${e.lineno})` : ""));
   });
   window.addEventListener("unhandledrejection", (e) => {
     const r = e.reason;
@@ -107,7 +109,7 @@
     following: () => S.follow,
     finished: () => S.finished,
     /** In-page measurements (the smoothness benchmark switches them on). */
-    perf: { enabled: false, apply: [], ingest: [], lag: [], batches: 0 },
+    perf: { enabled: false, apply: [], state: [], plots: [], ingest: [], lag: [], batches: 0 },
   };
   window.tactreeViewer = api;
 
@@ -128,7 +130,8 @@
       painted: null, branch: null, gEls: [], shapes: [], titles: [], edges: [],
       colours: {}, fills: {},
       target: null, follow: true, playing: false, playT: 0, lastTs: null, speed: 1,
-      selectedNode: -1, detailsSig: null, signalListBuilt: false, pxPerUnit: null,
+      selectedNode: -1, detailsSig: null, signalListBuilt: false, signalListDirty: false, lastListBuild: 0, pxPerUnit: null,
+      cursorEl: null, cursorX: null, roundStart: null,
       svg: null, graph: null, bounds: null, view: null, viewDirty: false,
       es: null, timers: [], hashTimer: null, rafPending: false,
     };
@@ -142,6 +145,7 @@
     $("error-hint").textContent = hint || "";
     const runtime = !$("app").hidden;
     box.classList.toggle("runtime", runtime);
+    $("error-title").textContent = runtime ? "Error in the viewer" : "Cannot show this run";
     if (!runtime) {
       $("loading").hidden = true;
       $("runs").hidden = true;
@@ -246,8 +250,10 @@
     if (S.es) S.es.close();
     for (const t of S.timers) clearTimeout(t);
     if (S.hashTimer !== null) clearTimeout(S.hashTimer);
+    for (const p of S.plots) { plotResize.unobserve(p.div); plotBoxes.delete(p.div); }
     S = freshState();
     api.ready = false;
+    $("app").hidden = true;
     $("tree").textContent = "";
     $("plots").textContent = "";
     $("signal-list").textContent = "";
@@ -329,6 +335,7 @@
     buildTree(payload.svg);
     ingest(S.record.frames, 0);
     buildSignalList();
+    syncPlots(true);
 
     $("loading").hidden = true;
     $("error").hidden = true;
@@ -343,7 +350,6 @@
     } else {
       show(S.frames.length - 1);
     }
-    syncPlots(true);
     if (S.live) openEvents();
     updateLiveBadge();
     api.ready = true;
@@ -447,7 +453,8 @@
     if (newSignals) {
       S.signalNames = Array.from(S.signals.keys()).sort();
       if (!S.userPicked) for (const n of S.signalNames) if (DEFAULT_SIGNAL.test(n)) S.selected.add(n);
-      if (S.signalListBuilt) buildSignalList();
+      S.signalListDirty = true;
+      if (S.signalListBuilt) syncPlots(false);
     }
   }
 
@@ -651,8 +658,15 @@
       if (k !== S.cur) show(k);
     }
     if (S.viewDirty) applyView();
-    again = drawPlots(S.cur !== before) || again;
-    if (api.perf.enabled && S.cur !== before) api.perf.apply.push(performance.now() - t0);
+    const t1 = performance.now();
+    again = drawPlots() || again;
+    if (S.signalListDirty && $("signal-picker").open && performance.now() - S.lastListBuild > 500) buildSignalList();
+    if (api.perf.enabled && S.cur !== before) {
+      const t2 = performance.now();
+      api.perf.apply.push(t2 - t0);
+      api.perf.state.push(t1 - t0);
+      api.perf.plots.push(t2 - t1);
+    }
     if (again) schedule();
   }
 
@@ -956,9 +970,31 @@
   }
 
   // ---------------------------------------------------------------- signals and plots
+  //
+  // Each plot is a canvas holding only its curve, redrawn when data came in
+  // (at most every PLOT_REDRAW_MS, a few plots per animation frame, oldest
+  // first); the time cursor is one DOM line over all plots, moved with a CSS
+  // transform, and the values at the cursor are DOM text, so scrubbing and
+  // live following repaint no canvas. Sizes come from a ResizeObserver, so
+  // drawing never forces a layout.
+
+  const plotBoxes = new Map(); // plot div -> plot
+  const plotResize = new ResizeObserver((entries) => {
+    for (const entry of entries) {
+      const p = plotBoxes.get(entry.target);
+      if (!p) continue;
+      p.cssW = entry.contentRect.width;
+      p.cssH = entry.contentRect.height;
+      p.version = -1;
+    }
+    S.cursorX = null;
+    schedule();
+  });
 
   function buildSignalList() {
     S.signalListBuilt = true;
+    S.signalListDirty = false;
+    S.lastListBuild = performance.now();
     const list = $("signal-list");
     list.textContent = "";
     const filter = $("signal-filter").value.toLowerCase();
@@ -969,7 +1005,6 @@
       if (filter && !name.toLowerCase().includes(filter)) label.hidden = true;
       list.appendChild(label);
     }
-    syncPlots(true);
   }
 
   function updateSignalSummary() {
@@ -977,7 +1012,7 @@
     $("signal-summary").textContent = n ? `signals: ${S.selected.size} of ${n} plotted — pick…` : "signals: none in this run";
   }
 
-  /** Make the plot canvases match the selection (in name order). */
+  /** Make the plots match the selection (in name order). */
   function syncPlots(force) {
     const want = S.signalNames.filter((n) => S.selected.has(n));
     const have = S.plots.map((p) => p.name);
@@ -985,24 +1020,32 @@
     if (!force && want.join("\n") === have.join("\n")) return;
     const host = $("plots");
     const keep = new Map(S.plots.map((p) => [p.name, p]));
+    for (const p of S.plots) {
+      if (!want.includes(p.name)) { plotResize.unobserve(p.div); plotBoxes.delete(p.div); }
+    }
     S.plots = want.map((name) => keep.get(name) || makePlot(name));
     host.textContent = "";
     for (const p of S.plots) host.appendChild(p.div);
     if (!S.plots.length) host.appendChild(h("div", { id: "plots-empty", text: S.signalNames.length ? "no signal selected" : "" }));
-    for (const p of S.plots) p.version = -1;
+    S.cursorEl = h("div", { id: "plot-cursor", hidden: true });
+    host.appendChild(S.cursorEl);
+    S.cursorX = null;
     S.plotsStale = true;
     schedule();
   }
 
   function makePlot(name) {
     const canvas = h("canvas", { "data-signal": name });
-    const div = h("div", { class: "plot" }, canvas);
-    const plot = { name, div, canvas, base: document.createElement("canvas"), version: -1, w: 0, h: 0, range: null };
+    const value = h("span", { class: "plot-value" });
+    const div = h("div", { class: "plot" }, canvas, value);
+    const plot = { name, div, canvas, value, version: -1, drawnAt: -Infinity, cssW: 0, cssH: 0, w: 0, h: 0, shown: null };
+    plotBoxes.set(div, plot);
+    plotResize.observe(div);
     let scrubbing = false;
     const at = (e) => {
+      if (!S.frames.length || !plot.cssW) return;
+      const r = timeRange();
       const rect = canvas.getBoundingClientRect();
-      const r = plot.range;
-      if (!r || !S.frames.length) return;
       const t = r.t0 + ((e.clientX - rect.left) / rect.width) * (r.t1 - r.t0);
       setFollow(false);
       S.playing = false;
@@ -1021,38 +1064,48 @@
     return { t0, t1: t1 > t0 ? t1 : t0 + 1 };
   }
 
-  /** Redraw the plots' curves when due and their cursors; true if another frame is needed. */
-  function drawPlots(cursorMoved) {
+  /** Redraw the curves that are due and move the cursor; true if another frame is needed. */
+  function drawPlots() {
     if (!S.plots.length) return false;
     const now = performance.now();
     const dpr = window.devicePixelRatio || 1;
-    let pending = false;
     const range = timeRange();
+    let budget = PLOTS_PER_FRAME;
+    let pending = false;
+    // new or resized plots first, then (when due) the rest, least recently drawn first
     const due = S.plotsStale || now - S.lastPlotDraw >= PLOT_REDRAW_MS;
-    let drew = false;
+    if (due && S.roundStart === null) S.roundStart = now;
+    const todo = [];
     for (const p of S.plots) {
-      const w = Math.max(1, Math.round(p.div.clientWidth * dpr)), hh = Math.max(1, Math.round(p.div.clientHeight * dpr));
-      const resized = w !== p.w || hh !== p.h;
-      if (resized) { p.w = w; p.h = hh; p.canvas.width = w; p.canvas.height = hh; p.base.width = w; p.base.height = hh; p.version = -1; }
-      let redrawn = false;
-      if (p.version !== S.dataVersion) {
-        if (due || p.version === -1) {
-          drawBase(p, range, dpr);
-          p.version = S.dataVersion;
-          redrawn = drew = true;
-        } else pending = true;
+      if (!p.cssW) continue;
+      const w = Math.max(1, Math.round(p.cssW * dpr)), hh = Math.max(1, Math.round(p.cssH * dpr));
+      if (w !== p.w || hh !== p.h) {
+        p.w = w; p.h = hh; p.canvas.width = w; p.canvas.height = hh;
+        p.version = -1;
       }
-      if (redrawn || cursorMoved) drawCursor(p, dpr);
+      if (p.version === -1 || (due && p.version !== S.dataVersion && p.drawnAt < S.roundStart)) todo.push(p);
     }
-    if (drew) { S.lastPlotDraw = now; S.plotsStale = false; }
+    todo.sort((a, b) => (a.version === -1 ? -1 : 0) - (b.version === -1 ? -1 : 0) || a.drawnAt - b.drawnAt);
+    for (const p of todo) {
+      if (budget-- <= 0) { pending = true; break; }
+      drawBase(p, range, dpr);
+      p.version = S.dataVersion;
+      p.drawnAt = now;
+    }
+    if (due && !pending) {
+      S.roundStart = null;
+      S.lastPlotDraw = now;
+      S.plotsStale = false;
+    }
+    if (!pending && S.plots.some((p) => p.version !== S.dataVersion)) pending = true; // the next round
+    drawCursor(range);
     return pending;
   }
 
   function drawBase(p, range, dpr) {
-    const ctx = p.base.getContext("2d");
+    const ctx = p.canvas.getContext("2d");
     const { w, h: hh } = p;
     const s = S.signals.get(p.name);
-    p.range = range;
     ctx.clearRect(0, 0, w, hh);
     ctx.fillStyle = "#fbfbfc";
     ctx.fillRect(0, 0, w, hh);
@@ -1065,7 +1118,6 @@
     if (hi - lo < 1e-12) { lo -= 1; hi += 1; }
     const pad = (hi - lo) * 0.1;
     lo -= pad; hi += pad;
-    p.lo = lo; p.hi = hi;
     const top = 14 * dpr, bottom = hh - 3 * dpr;
     const X = (t) => ((t - range.t0) / (range.t1 - range.t0)) * (w - 1);
     const Y = (v) => bottom - ((v - lo) / (hi - lo)) * (bottom - top);
@@ -1109,31 +1161,31 @@
     ctx.textBaseline = "top";
     ctx.fillText(p.name, 4 * dpr, 2 * dpr);
     ctx.fillStyle = "#6a717b";
-    const rangeText = `[${fmt(s.min)} … ${fmt(s.max)}]`;
-    ctx.fillText(rangeText, 4 * dpr + ctx.measureText(p.name).width + 8 * dpr, 2 * dpr);
+    ctx.fillText(`[${fmt(s.min)} … ${fmt(s.max)}]`, 4 * dpr + ctx.measureText(p.name).width + 8 * dpr, 2 * dpr);
   }
 
-  function drawCursor(p, dpr) {
-    const ctx = p.canvas.getContext("2d");
-    ctx.clearRect(0, 0, p.w, p.h);
-    ctx.drawImage(p.base, 0, 0);
-    if (S.cur < 0 || !p.range) return;
+  /** The cursor line at the current frame's time and each plot's value there. */
+  function drawCursor(range) {
+    const el = S.cursorEl;
+    const width = S.plots.length ? S.plots[0].cssW : 0;
+    if (!el) return;
+    if (S.cur < 0 || !width) { el.hidden = true; return; }
     const t = S.times[S.cur];
-    const x = ((t - p.range.t0) / (p.range.t1 - p.range.t0)) * (p.w - 1);
-    ctx.strokeStyle = "#d1342f";
-    ctx.lineWidth = 1.5 * dpr;
-    ctx.beginPath(); ctx.moveTo(x, 0); ctx.lineTo(x, p.h); ctx.stroke();
-    const s = S.signals.get(p.name);
-    if (!s) return;
-    const i = lastLE(s.t, t + 1e-9);
-    const text = i < 0 ? "—" : fmt(s.v[i] !== s.v[i] ? null : s.v[i]);
-    ctx.font = `bold ${11 * dpr}px DejaVu Sans, sans-serif`;
-    ctx.textBaseline = "top";
-    const tw = ctx.measureText(text).width;
-    ctx.fillStyle = "rgba(255,255,255,0.85)";
-    ctx.fillRect(p.w - tw - 10 * dpr, 1 * dpr, tw + 8 * dpr, 13 * dpr);
-    ctx.fillStyle = "#a1231f";
-    ctx.fillText(text, p.w - tw - 6 * dpr, 2 * dpr);
+    const x = Math.round(((t - range.t0) / (range.t1 - range.t0)) * (width - 1) * 2) / 2;
+    if (x !== S.cursorX) {
+      S.cursorX = x;
+      el.hidden = false;
+      el.style.transform = `translateX(${x}px)`;
+    }
+    for (const p of S.plots) {
+      const s = S.signals.get(p.name);
+      let text = "—";
+      if (s) {
+        const i = lastLE(s.t, t + 1e-9);
+        if (i >= 0) text = fmt(s.v[i] !== s.v[i] ? null : s.v[i]);
+      }
+      if (text !== p.shown) { p.shown = text; p.value.textContent = text; }
+    }
   }
 
   // ---------------------------------------------------------------- controls
@@ -1163,6 +1215,9 @@
       S.userPicked = true;
       if (e.target.checked) S.selected.add(name); else S.selected.delete(name);
       syncPlots(false);
+    });
+    $("signal-picker").addEventListener("toggle", () => {
+      if ($("signal-picker").open && S.signalListDirty) buildSignalList();
     });
     $("signal-filter").addEventListener("input", (e) => {
       const f = e.target.value.toLowerCase();
