@@ -53,6 +53,7 @@ class PlannerBehaviour(py_trees.behaviour.Behaviour):
         self.out = out
         self._future: concurrent.futures.Future[Any] | None = None
         self._error: str | None = None
+        self._started = False
         self._read = blackboard_reader(self, binding.refs.values())
         self._writer = None
         if out:
@@ -61,6 +62,7 @@ class PlannerBehaviour(py_trees.behaviour.Behaviour):
 
     def initialise(self) -> None:
         self._error = None
+        self._started = True
         try:
             params = self.binding.resolve(self._read)
             self._future = workers.submit(self.info.compute, params, self.ctx)
@@ -73,7 +75,8 @@ class PlannerBehaviour(py_trees.behaviour.Behaviour):
         if self._error is not None or self._future is None:
             self.feedback_message = self._error or "planner did not start"
             return Status.FAILURE
-        if not self._future.done():
+        if self._started or not self._future.done():
+            self._started = False  # the result is seen on the next tick at the earliest, however fast the worker
             return Status.RUNNING
         exc = self._future.exception()
         if exc is not None:

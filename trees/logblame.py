@@ -36,7 +36,7 @@ class LogBlame:
         return {
             "outcome": self.outcome, "chain": self.chain, "node": self.node, "reason": self.reason, "time": self.time,
             "location": self.location, "guards": self.guards, "window": self.window, "note": self.note,
-            "signals": {k: {"t": t, "v": v} for k, (t, v) in self.signals.items()},
+            "signals": {k: {"t": t, "v": [x if x == x else None for x in v]} for k, (t, v) in self.signals.items()},  # NaN → null
         }
 
     def format(self) -> str:
@@ -76,9 +76,10 @@ def blame_log(record: RunRecord, window: float = 2.0) -> LogBlame:
     states = record.states()
     changed = _changed_at(record)
     root_status = states[0][0] if nodes else "INVALID"
-    if record.result is not None and record.result.get("status") == "SUCCESS":
+    if root_status == "SUCCESS" or (record.result or {}).get("status") == "SUCCESS":
         t = record.frames[-1]["t"] if record.frames else 0.0
-        return LogBlame("SUCCESS", [nodes[0]["label"]], nodes[0]["label"], "the run succeeded: nothing to blame", t)
+        note = "" if record.result is not None else (record.warning or "the log has no result record")
+        return LogBlame("SUCCESS", [nodes[0]["label"]], nodes[0]["label"], "the run succeeded: nothing to blame", t, note=note)
     outcome = "FAILURE" if root_status == "FAILURE" or record.result is not None else "INCOMPLETE"
     wanted = "FAILURE" if root_status == "FAILURE" else "RUNNING"
     index = 0
