@@ -232,6 +232,7 @@ def main(argv: list[str] | None = None) -> int:
     info = TreeInfo(spec=str(path), name=spec.name, cell=spec.cell.name, backend="synthetic", seed=0, rate=args.rate,
                     nodes=nodes, dot=render_dot(spec), wall_start=time.time())
     synth = Synthetic(nodes, args.change, args.rate)
+    load = os.getloadavg()
     live = LiveRun("viewer benchmark")
     server = ViewerServer("127.0.0.1", 0)
     server.add_live(live, f"viewer benchmark: {len(nodes)} nodes at {args.rate:g} Hz")
@@ -260,7 +261,8 @@ def main(argv: list[str] | None = None) -> int:
     shown = len(stats["lag"])
     print(f"viewer smoothness: {len(nodes)} nodes, {fed} frames fed at {achieved:.1f} Hz for {args.seconds:g} s, "
           f"{synth.per_tick} status changes per tick; {stats['batches']} SSE messages, {shown} frames displayed")
-    print(f"chromium {version} (headless), {os.cpu_count()} CPUs, python {sys.version.split()[0]}")
+    print(f"chromium {version} (headless), {os.cpu_count()} CPUs, python {sys.version.split()[0]}; "
+          f"1-min load average {load[0]:.2f} before, {os.getloadavg()[0]:.2f} after (the benchmark itself keeps about one CPU busy)")
     if error:
         print(f"the page showed an error: {error}")
     print()
@@ -281,6 +283,10 @@ def main(argv: list[str] | None = None) -> int:
     mean = statistics.fmean(stats["raf"]) if stats["raf"] else math.nan
     print()
     print(f"mean rAF interval {mean:.2f} ms ({1000 / mean:.1f} fps); intervals over 50 ms: {jank}")
+    quarters = [stats["raf"][i * len(stats["raf"]) // 4:(i + 1) * len(stats["raf"]) // 4] for i in range(4)]
+    lags = [stats["lag"][i * shown // 4:(i + 1) * shown // 4] for i in range(4)]
+    print("by quarter of the run — rAF interval p95 [ms]: " + ", ".join(f"{pct(q, 95):.1f}" for q in quarters)
+          + "; lag p95 [ms]: " + ", ".join(f"{pct(q, 95):.1f}" for q in lags))
     print(f"command: {shlex.join(['.venv/bin/python', 'bench/viewer_smoothness.py', *(argv if argv is not None else sys.argv[1:])])}")
     return 0 if not error and shown >= fed * 0.99 else 1
 

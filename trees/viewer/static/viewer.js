@@ -21,8 +21,8 @@
   const CODE = { INVALID: 0, RUNNING: 1, SUCCESS: 2, FAILURE: 3 };
   const CHECKPOINT = 128;
   const DEFAULT_SIGNAL = /\.force\.norm$|tactile\.indicator$|\/hmm|\.p\.|\.gain$/;
-  const PLOT_REDRAW_MS = 150; // at most this often the plots' curves are redrawn while data streams in
-  const PLOTS_PER_FRAME = 2; // curves redrawn in one animation frame, at most
+  const PLOT_REDRAW_MS = 0; // at most this often new samples are added to the plots while data stream in
+  const READABLE_SCALE = 0.7; // screen px per drawing unit (pt) at which node labels can be read
   const HASH_MS = 400;
   const SHAPES = new Set(["path", "polygon", "ellipse", "polyline", "rect", "circle"]);
 
@@ -131,7 +131,7 @@
       colours: {}, fills: {},
       target: null, follow: true, playing: false, playT: 0, lastTs: null, speed: 1,
       selectedNode: -1, detailsSig: null, signalListBuilt: false, signalListDirty: false, lastListBuild: 0, pxPerUnit: null,
-      cursorEl: null, cursorX: null, roundStart: null,
+      cursorEl: null, cursorX: null, axis: null,
       svg: null, graph: null, bounds: null, view: null, viewDirty: false,
       es: null, timers: [], hashTimer: null, rafPending: false,
     };
@@ -146,6 +146,7 @@
     const runtime = !$("app").hidden;
     box.classList.toggle("runtime", runtime);
     $("error-title").textContent = runtime ? "Error in the viewer" : "Cannot show this run";
+    $("error-close").hidden = !runtime;
     if (!runtime) {
       $("loading").hidden = true;
       $("runs").hidden = true;
@@ -681,9 +682,12 @@
     }
     const doc = new DOMParser().parseFromString(svgText, "image/svg+xml");
     if (doc.getElementsByTagName("parsererror").length) throw new Error("the tree drawing (SVG) cannot be parsed");
-    for (const s of Array.from(doc.getElementsByTagName("script"))) s.remove();
+    // Graphviz writes neither scripts nor handlers; drop any, should a label smuggle one in
+    for (const tag of ["script", "foreignObject"]) for (const el of Array.from(doc.getElementsByTagName(tag))) el.remove();
     for (const el of Array.from(doc.getElementsByTagName("*"))) {
-      for (const a of Array.from(el.attributes)) if (/^on/i.test(a.name)) el.removeAttribute(a.name);
+      for (const a of Array.from(el.attributes)) {
+        if (/^on/i.test(a.name) || (/href$/i.test(a.name) && /^\s*javascript:/i.test(a.value))) el.removeAttribute(a.name);
+      }
     }
     const svg = document.importNode(doc.documentElement, true);
     const vb = (svg.getAttribute("viewBox") || "").trim().split(/[\s,]+/).map(Number);
@@ -751,21 +755,42 @@
     S.svg.setAttribute("viewBox", `${v.x} ${v.y} ${v.w} ${v.h}`);
   }
 
-  function zoomToRunning() {
-    if (!S.svg || !S.graph) return;
-    const m = S.graph.transform.baseVal.consolidate();
+  /** A node's box in the drawing's (viewBox) coordinates. */
+  function nodeBox(n) {
+    const m = S.graph ? S.graph.transform.baseVal.consolidate() : null;
     const mat = m ? m.matrix : { a: 1, b: 0, c: 0, d: 1, e: 0, f: 0 };
-    let x0 = Infinity, y0 = Infinity, x1 = -Infinity, y1 = -Infinity;
-    for (let n = 0; n < S.N; n++) {
-      if (!S.branch[n] || !S.gEls[n]) continue;
-      const b = S.gEls[n].getBBox();
-      for (const [px, py] of [[b.x, b.y], [b.x + b.width, b.y + b.height]]) {
-        const X = mat.a * px + mat.c * py + mat.e, Y = mat.b * px + mat.d * py + mat.f;
-        x0 = Math.min(x0, X); y0 = Math.min(y0, Y); x1 = Math.max(x1, X); y1 = Math.max(y1, Y);
-      }
+    const b = S.gEls[n].getBBox();
+    const xs = [], ys = [];
+    for (const [px, py] of [[b.x, b.y], [b.x + b.width, b.y + b.height]]) {
+      xs.push(mat.a * px + mat.c * py + mat.e);
+      ys.push(mat.b * px + mat.d * py + mat.f);
     }
-    if (x0 === Infinity) { fitView(); return; }
-    fitRect({ x: x0, y: y0, w: x1 - x0, h: y1 - y0 }, 0.15);
+    return { x: Math.min(...xs), y: Math.min(...ys), w: Math.abs(xs[1] - xs[0]), h: Math.abs(ys[1] - ys[0]) };
+  }
+
+  /** Show the running branch: all of it if it fits at a readable scale, else its first running leaf. */
+  function zoomToRunning() {
+    if (!S.svg) return;
+    const leaves = [];
+    for (let n = 0; n < S.N; n++) {
+      if (S.branch[n] && S.gEls[n] && !S.nodes[n].children.some((c) => S.branch[S.index.get(c)])) leaves.push(n);
+    }
+    if (!leaves.length) { fitView(); return; }
+    const boxes = leaves.map(nodeBox);
+    const x0 = Math.min(...boxes.map((b) => b.x)), x1 = Math.max(...boxes.map((b) => b.x + b.w));
+    const y0 = Math.min(...boxes.map((b) => b.y)), y1 = Math.max(...boxes.map((b) => b.y + b.h));
+    const { w, h: ch } = treeSize();
+    const all = { x: x0, y: y0, w: x1 - x0, h: y1 - y0 };
+    if (Math.min(w / (all.w * 1.3), ch / (all.h * 1.3)) >= READABLE_SCALE) { fitRect(all, 0.15); return; }
+    // too wide to read: the first running leaf, with its ancestors above it, at a readable scale
+    const first = boxes[0];
+    let top = first.y;
+    for (let a = S.parent[leaves[0]]; a >= 0; a = S.parent[a]) if (S.gEls[a]) top = Math.min(top, nodeBox(a).y);
+    const scale = Math.max(READABLE_SCALE, Math.min(1.2, ch / ((first.y + first.h - top) * 1.3)));
+    const vw = w / scale, vh = ch / scale;
+    S.pxPerUnit = scale;
+    S.view = { x: first.x + first.w / 2 - vw / 2, y: (top + first.y + first.h) / 2 - vh / 2, w: vw, h: vh };
+    applyView();
   }
 
   function installPanZoom() {
@@ -971,12 +996,15 @@
 
   // ---------------------------------------------------------------- signals and plots
   //
-  // Each plot is a canvas holding only its curve, redrawn when data came in
-  // (at most every PLOT_REDRAW_MS, a few plots per animation frame, oldest
-  // first); the time cursor is one DOM line over all plots, moved with a CSS
-  // transform, and the values at the cursor are DOM text, so scrubbing and
-  // live following repaint no canvas. Sizes come from a ResizeObserver, so
-  // drawing never forces a layout.
+  // Each plot is a canvas holding only its curve; all share one time axis. A
+  // replay draws each curve once (again on resize). A live run's axis has
+  // head-room (25 % more than the data, redrawn when the data reach its end),
+  // so new samples are appended to the curves every PLOT_REDRAW_MS and a full
+  // redraw happens only when the axis or a curve's value range grows. The
+  // time cursor is one DOM line over all plots, moved with a CSS transform,
+  // and names, ranges and values at the cursor are DOM text: scrubbing and
+  // following repaint no canvas. Sizes come from a ResizeObserver, so drawing
+  // never forces a layout.
 
   const plotBoxes = new Map(); // plot div -> plot
   const plotResize = new ResizeObserver((entries) => {
@@ -1037,14 +1065,17 @@
   function makePlot(name) {
     const canvas = h("canvas", { "data-signal": name });
     const value = h("span", { class: "plot-value" });
-    const div = h("div", { class: "plot" }, canvas, value);
-    const plot = { name, div, canvas, value, version: -1, drawnAt: -Infinity, cssW: 0, cssH: 0, w: 0, h: 0, shown: null };
+    const range = h("span", { class: "plot-range" });
+    const label = h("span", { class: "plot-label" }, h("span", { class: "plot-name", text: name }), " ", range);
+    const div = h("div", { class: "plot" }, canvas, label, value);
+    const plot = { name, div, canvas, value, range, rangeText: null, version: -1, axis: null, drawn: 0, lo: 0, hi: 1,
+      cssW: 0, cssH: 0, w: 0, h: 0, shown: null };
     plotBoxes.set(div, plot);
     plotResize.observe(div);
     let scrubbing = false;
     const at = (e) => {
-      if (!S.frames.length || !plot.cssW) return;
-      const r = timeRange();
+      if (!S.frames.length || !plot.cssW || !S.axis) return;
+      const r = S.axis;
       const rect = canvas.getBoundingClientRect();
       const t = r.t0 + ((e.clientX - rect.left) / rect.width) * (r.t1 - r.t0);
       setFollow(false);
@@ -1058,24 +1089,27 @@
     return plot;
   }
 
-  function timeRange() {
-    if (!S.times.length) return { t0: 0, t1: 1 };
-    const t0 = S.times[0], t1 = S.times[S.times.length - 1];
-    return { t0, t1: t1 > t0 ? t1 : t0 + 1 };
+  /** The time axis: the run's span for a replay or a finished run, with head-room while live. */
+  function timeAxis() {
+    if (!S.times.length) return S.axis || { t0: 0, t1: 1 };
+    const t0 = S.times[0], tl = S.times[S.times.length - 1];
+    if (!S.live || S.finished) {
+      const t1 = tl > t0 ? tl : t0 + 1;
+      return S.axis && !S.axis.live && S.axis.t0 === t0 && S.axis.t1 === t1 ? S.axis : { t0, t1, live: false };
+    }
+    if (S.axis && S.axis.live && S.axis.t0 === t0 && tl <= S.axis.t1) return S.axis;
+    return { t0, t1: t0 + Math.max(5, (tl - t0) * 1.25), live: true };
   }
 
-  /** Redraw the curves that are due and move the cursor; true if another frame is needed. */
+  /** Bring the curves up to date and move the cursor; true if another frame is needed. */
   function drawPlots() {
     if (!S.plots.length) return false;
     const now = performance.now();
     const dpr = window.devicePixelRatio || 1;
-    const range = timeRange();
-    let budget = PLOTS_PER_FRAME;
-    let pending = false;
-    // new or resized plots first, then (when due) the rest, least recently drawn first
+    const axis = timeAxis();
+    S.axis = axis;
     const due = S.plotsStale || now - S.lastPlotDraw >= PLOT_REDRAW_MS;
-    if (due && S.roundStart === null) S.roundStart = now;
-    const todo = [];
+    let pending = false;
     for (const p of S.plots) {
       if (!p.cssW) continue;
       const w = Math.max(1, Math.round(p.cssW * dpr)), hh = Math.max(1, Math.round(p.cssH * dpr));
@@ -1083,63 +1117,71 @@
         p.w = w; p.h = hh; p.canvas.width = w; p.canvas.height = hh;
         p.version = -1;
       }
-      if (p.version === -1 || (due && p.version !== S.dataVersion && p.drawnAt < S.roundStart)) todo.push(p);
+      if (p.version === -1 || p.axis !== axis) drawCurve(p, axis, dpr, true);
+      else if (p.version !== S.dataVersion) {
+        if (due) drawCurve(p, axis, dpr, false); else pending = true;
+      }
     }
-    todo.sort((a, b) => (a.version === -1 ? -1 : 0) - (b.version === -1 ? -1 : 0) || a.drawnAt - b.drawnAt);
-    for (const p of todo) {
-      if (budget-- <= 0) { pending = true; break; }
-      drawBase(p, range, dpr);
-      p.version = S.dataVersion;
-      p.drawnAt = now;
-    }
-    if (due && !pending) {
-      S.roundStart = null;
-      S.lastPlotDraw = now;
-      S.plotsStale = false;
-    }
-    if (!pending && S.plots.some((p) => p.version !== S.dataVersion)) pending = true; // the next round
-    drawCursor(range);
+    if (due) { S.lastPlotDraw = now; S.plotsStale = false; }
+    drawCursor(axis);
     return pending;
   }
 
-  function drawBase(p, range, dpr) {
+  /** Draw a curve whole, or (``full`` false) only its samples after those drawn already. */
+  function drawCurve(p, axis, dpr, full) {
     const ctx = p.canvas.getContext("2d");
     const { w, h: hh } = p;
     const s = S.signals.get(p.name);
-    ctx.clearRect(0, 0, w, hh);
-    ctx.fillStyle = "#fbfbfc";
-    ctx.fillRect(0, 0, w, hh);
-    ctx.strokeStyle = "#e3e5e8";
-    ctx.lineWidth = 1;
-    ctx.strokeRect(0.5, 0.5, w - 1, hh - 1);
-    if (!s || !s.t.length) return;
-    let lo = s.min, hi = s.max;
-    if (!isFinite(lo) || !isFinite(hi)) { lo = 0; hi = 1; }
-    if (hi - lo < 1e-12) { lo -= 1; hi += 1; }
-    const pad = (hi - lo) * 0.1;
-    lo -= pad; hi += pad;
-    const top = 14 * dpr, bottom = hh - 3 * dpr;
-    const X = (t) => ((t - range.t0) / (range.t1 - range.t0)) * (w - 1);
-    const Y = (v) => bottom - ((v - lo) / (hi - lo)) * (bottom - top);
-    if (lo < 0 && hi > 0) {
-      ctx.strokeStyle = "#d0d4d9";
-      ctx.setLineDash([3 * dpr, 3 * dpr]);
-      ctx.beginPath(); ctx.moveTo(0, Y(0)); ctx.lineTo(w, Y(0)); ctx.stroke();
-      ctx.setLineDash([]);
+    const n = s ? s.t.length : 0;
+    if (!full && s && (s.min < p.lo || s.max > p.hi)) full = true; // the curve left its value range
+    if (full) {
+      ctx.clearRect(0, 0, w, hh);
+      ctx.fillStyle = "#fbfbfc";
+      ctx.fillRect(0, 0, w, hh);
+      ctx.strokeStyle = "#e3e5e8";
+      ctx.lineWidth = 1;
+      ctx.strokeRect(0.5, 0.5, w - 1, hh - 1);
+      let lo = s ? s.min : 0, hi = s ? s.max : 1;
+      if (!isFinite(lo) || !isFinite(hi)) { lo = 0; hi = 1; }
+      if (hi - lo < 1e-12) { lo -= 1; hi += 1; }
+      const pad = (hi - lo) * (axis.live ? 0.25 : 0.1);
+      p.lo = lo - pad; p.hi = hi + pad;
+      p.axis = axis;
+      p.drawn = 0;
+      p.top = 15 * dpr; p.bottom = hh - 3 * dpr;
+      if (p.lo < 0 && p.hi > 0) {
+        const y0 = p.bottom - ((0 - p.lo) / (p.hi - p.lo)) * (p.bottom - p.top);
+        ctx.strokeStyle = "#d0d4d9";
+        ctx.setLineDash([3 * dpr, 3 * dpr]);
+        ctx.beginPath(); ctx.moveTo(0, y0); ctx.lineTo(w, y0); ctx.stroke();
+        ctx.setLineDash([]);
+      }
     }
+    p.version = S.dataVersion;
+    if (s) {
+      const rangeText = `[${fmt(s.min)} … ${fmt(s.max)}]`;
+      if (rangeText !== p.rangeText) { p.rangeText = rangeText; p.range.textContent = rangeText; }
+    }
+    if (!s || n <= p.drawn) return;
+    const { lo, hi, top, bottom } = p;
+    const kx = (w - 1) / (axis.t1 - axis.t0), ky = (bottom - top) / (hi - lo);
+    const X = (t) => (t - axis.t0) * kx;
+    const Y = (v) => bottom - (v - lo) * ky;
     ctx.strokeStyle = "#1a5fb4";
     ctx.lineWidth = 1.25 * dpr;
+    ctx.lineJoin = "round";
     ctx.beginPath();
-    const n = s.t.length;
-    if (n <= 2 * w) {
+    const from = Math.max(p.drawn - 1, 0); // from the last point drawn, to join the new piece on
+    const span = X(s.t[n - 1]) - X(s.t[from]);
+    if (n - from <= 2 * span + 2) {
       let pen = false;
-      for (let i = 0; i < n; i++) {
+      for (let i = from; i < n; i++) {
         const v = s.v[i];
         if (v !== v) { pen = false; continue; }
         const x = X(s.t[i]), y = Y(v);
         if (pen) ctx.lineTo(x, y); else { ctx.moveTo(x, y); pen = true; }
       }
-    } else { // one vertical min–max stroke per pixel column
+    } else { // more samples than pixels: one vertical min–max stroke per pixel column
       let col = -1, mn = 0, mx = 0, pen = false;
       const flush = () => {
         if (col < 0) return;
@@ -1147,7 +1189,7 @@
         ctx.lineTo(col, Y(mx));
         pen = true;
       };
-      for (let i = 0; i < n; i++) {
+      for (let i = from; i < n; i++) {
         const v = s.v[i];
         if (v !== v) { flush(); col = -1; pen = false; continue; }
         const c = Math.round(X(s.t[i]));
@@ -1156,22 +1198,17 @@
       flush();
     }
     ctx.stroke();
-    ctx.font = `${11 * dpr}px DejaVu Sans, sans-serif`;
-    ctx.fillStyle = "#30363d";
-    ctx.textBaseline = "top";
-    ctx.fillText(p.name, 4 * dpr, 2 * dpr);
-    ctx.fillStyle = "#6a717b";
-    ctx.fillText(`[${fmt(s.min)} … ${fmt(s.max)}]`, 4 * dpr + ctx.measureText(p.name).width + 8 * dpr, 2 * dpr);
+    p.drawn = n;
   }
 
   /** The cursor line at the current frame's time and each plot's value there. */
-  function drawCursor(range) {
+  function drawCursor(axis) {
     const el = S.cursorEl;
     const width = S.plots.length ? S.plots[0].cssW : 0;
     if (!el) return;
     if (S.cur < 0 || !width) { el.hidden = true; return; }
     const t = S.times[S.cur];
-    const x = Math.round(((t - range.t0) / (range.t1 - range.t0)) * (width - 1) * 2) / 2;
+    const x = Math.round(((t - axis.t0) / (axis.t1 - axis.t0)) * (width - 1) * 2) / 2;
     if (x !== S.cursorX) {
       S.cursorX = x;
       el.hidden = false;
@@ -1208,6 +1245,7 @@
     $("play").addEventListener("click", togglePlay);
     $("speed").addEventListener("change", (e) => { S.speed = Number(e.target.value) || 1; });
     $("fit").addEventListener("click", fitView);
+    $("error-close").addEventListener("click", () => { $("error").hidden = true; });
     $("zoom-running").addEventListener("click", zoomToRunning);
     $("signal-list").addEventListener("change", (e) => {
       const name = e.target.getAttribute("data-signal");
