@@ -14,9 +14,8 @@ import struct
 from pathlib import Path
 from typing import Any
 
-from mcap.exceptions import EndOfFile, InvalidMagic, McapError
+from mcap.exceptions import EndOfFile, InvalidMagic
 from mcap.reader import NonSeekingReader
-from mcap.stream_reader import CRCValidationError
 from mcap_ros2.decoder import DecoderFactory
 
 from tactree.errors import TactreeError
@@ -90,8 +89,10 @@ def read_log(path: str | Path) -> RunRecord:
                     samples.append(Sample(topic, schema.name, decode(message.data)))
     except InvalidMagic:
         raise LogError(f"{path}: not an MCAP file (it does not start with the MCAP magic bytes)") from None
-    except (EndOfFile, struct.error, CRCValidationError, McapError) as exc:
-        cut = "cut off" if isinstance(exc, (EndOfFile, struct.error)) else f"corrupt ({exc})"
+    except LogError:
+        raise
+    except Exception as exc:  # a cut record, a bad CRC, a chunk that does not decompress (zstd/lz4 errors), a bad record
+        cut = "cut off" if isinstance(exc, (EndOfFile, struct.error)) else f"corrupt ({type(exc).__name__}: {exc})"
         if size < len(_MAGIC) and not _MAGIC.startswith(path.read_bytes()):
             raise LogError(f"{path}: not an MCAP file (it does not start with the MCAP magic bytes)") from None
         if tree is None:

@@ -74,16 +74,23 @@ def test_a_cut_anywhere_reads_up_to_the_cut_or_is_refused_clearly(tmp_path: Path
     assert previous > len(full.frames) * 0.9
 
 
-def test_a_corrupted_chunk_is_reported_as_such(tmp_path: Path, log_bytes: bytes) -> None:
+@pytest.mark.parametrize("which", [0, 1, -1])
+def test_a_corrupted_chunk_is_reported_as_such(tmp_path: Path, log_bytes: bytes, which: int) -> None:
+    import io
+
+    from mcap.reader import make_reader
+
+    chunks = make_reader(io.BytesIO(log_bytes)).get_summary().chunk_indexes
+    chunk = chunks[which]
+    middle = chunk.chunk_start_offset + chunk.chunk_length // 2  # inside the chunk's compressed records
     data = bytearray(log_bytes)
-    middle = len(data) // 2
-    data[middle: middle + 64] = bytes(64)
+    data[middle: middle + 16] = bytes(16)
     try:
         record = read_log_bytes(tmp_path, bytes(data))
     except LogError as exc:
-        assert "cut.mcap" in str(exc)
+        assert "cut.mcap" in str(exc) and "corrupt" in str(exc)
     else:
-        assert record.warning is not None
+        assert record.warning is not None and "corrupt" in record.warning
 
 
 def read_log_bytes(tmp_path: Path, data: bytes):
