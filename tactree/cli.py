@@ -262,6 +262,7 @@ def plot(
     output: Annotated[Path | None, typer.Option("-o", "--output", help="figure file (.png, .svg, .pdf)")] = None,
     list_signals: Annotated[bool, typer.Option("--list", help="list the log's signals and exit")] = False,
     shade: Annotated[bool, typer.Option("--shade/--no-shade", help="shade the active node along the time axis")] = True,
+    shade_by: Annotated[str | None, typer.Option("--shade-by", help="shade by the values of this discrete signal instead (e.g. an HMM state)")] = None,
 ) -> None:
     """Plot logged signals over run time, with the active node of the tree shaded behind them."""
     from tactree.trees.plot import plot_signals
@@ -274,7 +275,7 @@ def plot(
     if output is None:
         print("error: give -o FIGURE.png (or --list)", file=sys.stderr)
         raise typer.Exit(EXIT_USER_ERROR)
-    _guarded(lambda: plot_signals(record, list(signal or []), output, shade=shade))
+    _guarded(lambda: plot_signals(record, list(signal or []), output, shade=shade, shade_by=shade_by))
     out.print(f"wrote {output}")
 
 

@@ -19,7 +19,7 @@ import pytest
 import tactree
 from tactree.errors import TactreeError
 from tactree.trees.logread import read_log
-from tactree.trees.plot import check_signals, plot_signals
+from tactree.trees.plot import _bands, check_signals, plot_signals
 from tactree.trees.record import LEAF_KINDS, RunRecord
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
@@ -186,3 +186,21 @@ def test_signal_names_include_sensors_and_guard_values(record) -> None:
     assert len(ts) == len(vs) == len(record.frames)
     assert vs[-1] == pytest.approx(31.0)
     assert Path(record.source).suffix == ".mcap"
+
+
+def test_shading_by_a_discrete_signal_bands_its_runs_of_equal_values(tmp_path) -> None:
+    tree = {"nodes": [{"id": "n0", "label": "root", "kind": "skill", "children": [], "parent": None}], "dot": "digraph {}"}
+    states = [0, 0, 1, 1, 1, 2, 0]
+    frames = [{"tick": k + 1, "t": 0.1 * k, "wall": 0.0, "status": [], "guards": [], "writes": [],
+               "signals": {"/hmm.most_likely": float(v), "/force": float(k)}} for k, v in enumerate(states)]
+    synthetic = RunRecord(tree=tree, source="synthetic", frames=frames)
+    bands, title = _bands(synthetic, "/hmm.most_likely")
+    assert title == "/hmm.most_likely"
+    assert [label for _, _, label in bands] == ["0", "1", "2", "0"]
+    assert [round(a, 6) for a, _, _ in bands] == [0.0, 0.2, 0.5, 0.6]
+    assert all(a <= b for a, b, _ in bands) and bands[0][1] == pytest.approx(bands[1][0])
+    out = tmp_path / "hmm.png"
+    plot_signals(synthetic, ["/force"], out, shade_by="/hmm.most_likely")
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    with pytest.raises(TactreeError, match="no signal `/hmm.state`"):
+        plot_signals(synthetic, ["/force"], out, shade_by="/hmm.state")
