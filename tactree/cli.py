@@ -188,6 +188,8 @@ def run(
     )
     if result.failure is not None:
         out.print(result.failure.format(), markup=False)
+    for warning in result.warnings:
+        err.print(f"warning: {warning}", markup=False)
     if log_path is not None:
         out.print(f"log: {log_path}", markup=False)
     if server is not None:

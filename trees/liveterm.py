@@ -109,7 +109,7 @@ class TerminalView:
         if self._live is not None and self._info is not None:
             self._live.update(tree_view(self._info, self._states, self._guards, *self._at), refresh=True)
 
-    def finish(self, result: dict[str, Any]) -> None:
+    def finish(self, result: dict[str, Any] | None) -> None:
         self._draw()
         if self._live is not None:
             self._live.stop()

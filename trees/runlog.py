@@ -117,10 +117,14 @@ class McapRunLog:
         self._writer.flush()
         self._last_flush = time.monotonic()
 
-    def finish(self, result: dict[str, Any]) -> None:
+    def finish(self, result: dict[str, Any] | None) -> None:
+        """Write the result record (none if the run broke off) and the summary, and close the file."""
         if self._closed:
             return
-        self._put("/tactree/result", result.get("sim_time", 0.0), time.time(), result)
-        self._writer.finish()
-        self._stream.close()
         self._closed = True
+        try:
+            if result is not None:
+                self._put("/tactree/result", result.get("sim_time", 0.0), time.time(), result)
+            self._writer.finish()
+        finally:
+            self._stream.close()

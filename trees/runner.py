@@ -14,7 +14,7 @@ from __future__ import annotations
 import threading
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any, Literal
 
 import py_trees
@@ -42,6 +42,8 @@ class RunResult:
     stopped_by: str
     commands_left_after_halt: int
     seed: int | None = None
+    warnings: list[str] = field(default_factory=list)
+    """Problems that did not stop the run (e.g. a log that could not be written)."""
 
     def to_json(self) -> dict[str, Any]:
         return {
@@ -53,6 +55,7 @@ class RunResult:
             "stopped_by": self.stopped_by,
             "commands_left_after_halt": self.commands_left_after_halt,
             "seed": self.seed,
+            "warnings": self.warnings,
         }
 
 
@@ -109,6 +112,10 @@ def run_tree(
                     time.sleep(lag)
     except KeyboardInterrupt:
         stopped_by, forced_reason = "interrupt", "interrupted (Ctrl-C)"
+    except BaseException:
+        if watch is not None:
+            watch.finish(None)  # close the log and the views on an internal error too
+        raise
     finally:
         final = root.status
         sim_time = backend.clock.now()
@@ -135,4 +142,5 @@ def run_tree(
     )
     if watch is not None:
         watch.finish(result.to_json())
+        result.warnings.extend(watch.errors)
     return result

@@ -37,7 +37,7 @@ class LiveRun:
             self.record.frames.append(data)
             self._cond.notify_all()
 
-    def finish(self, result: dict[str, Any]) -> None:
+    def finish(self, result: dict[str, Any] | None) -> None:
         with self._cond:
             if self.record is not None:
                 self.record.result = result
