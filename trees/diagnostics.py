@@ -37,9 +37,14 @@ class Diagnostic:
     message: str
 
     def format(self) -> str:
-        """Render as ``FILE:LINE:COL: error: PATH: MESSAGE`` (PATH omitted when empty)."""
+        """Render as ``FILE:LINE:COL: error: PATH: MESSAGE`` (PATH omitted when empty) on one line:
+        control characters from the user's text (a name with a newline in it) are shown escaped."""
         where = f"{self.path}: " if self.path else ""
-        return f"{self.loc}: error: {where}{self.message}"
+        return _one_line(f"{self.loc}: error: {where}{self.message}")
+
+
+def _one_line(text: str) -> str:
+    return "".join(c if c.isprintable() else c.encode("unicode_escape").decode() for c in text)
 
 
 @dataclass
