@@ -9,6 +9,7 @@ The Python API has the powers of the CLI::
 
 from __future__ import annotations
 
+import contextlib
 from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -92,7 +93,13 @@ def run(
     try:
         root = compile(loaded, world)
         watchers = [*observers, *([McapRunLog(log)] if log is not None else [])]
-        watch = RunWatch(loaded, root, world, watchers, rate=rate, seed=seed) if watchers else None
+        try:
+            watch = RunWatch(loaded, root, world, watchers, rate=rate, seed=seed) if watchers else None
+        except BaseException:
+            for o in watchers:
+                with contextlib.suppress(Exception):
+                    o.finish(None)
+            raise
         return run_tree(root, world, rate=rate, max_time=max_time, seed=seed, watch=watch, pace=pace)
     finally:
         world.close()

@@ -19,6 +19,7 @@ from typing import Annotated, Any, TypeVar
 import typer
 from rich.console import Console
 from rich.table import Table
+from rich.text import Text
 
 from tactree.errors import SpecError, TactreeError
 
@@ -68,7 +69,7 @@ def validate(specs: Annotated[list[Path], typer.Argument(help="spec files to che
     for spec in specs:
         try:
             loaded = tactree.load(spec)
-            out.print(f"ok: {spec} ({loaded.name}: {len(loaded.tree.walk())} nodes, cell {loaded.cell.name})")
+            out.print(f"ok: {spec} ({loaded.name}: {len(loaded.tree.walk())} nodes, cell {loaded.cell.name})", markup=False)
         except TactreeError as exc:
             _report(exc)
             bad += 1
@@ -90,7 +91,7 @@ def render(
         render_file(loaded, output)
 
     _guarded(go)
-    out.print(f"wrote {output}")
+    out.print(f"wrote {output}", markup=False)
 
 
 def default_log_path(spec: Path, seed: int | None) -> Path:
@@ -114,7 +115,7 @@ def _open_page(url: str) -> None:
 
 def _serve(server: Any, what: str, open_browser: bool = False) -> None:
     """Serve until Ctrl-C (opening the page in the default browser if asked)."""
-    out.print(f"viewer: {server.url}  ({what}; Ctrl-C to stop)")
+    out.print(f"viewer: {server.url}  ({what}; Ctrl-C to stop)", markup=False)
     if open_browser:
         _open_page(server.url)
     try:
@@ -182,10 +183,9 @@ def run(
             print(f"error: cannot write {json_out}: {exc}", file=sys.stderr)
             raise typer.Exit(EXIT_USER_ERROR) from None
     colour = "green" if result.status == "SUCCESS" else "red"
-    out.print(
-        f"[bold {colour}]{result.status}[/] {spec} on {chosen}: {result.ticks} ticks, "
-        f"{result.sim_time:.2f} s run time, {result.wall_time:.2f} s wall"
-    )
+    line = Text(result.status, style=f"bold {colour}")
+    line.append(f" {spec} on {chosen}: {result.ticks} ticks, {result.sim_time:.2f} s run time, {result.wall_time:.2f} s wall")
+    out.print(line)
     if result.failure is not None:
         out.print(result.failure.format(), markup=False)
     for warning in result.warnings:
@@ -220,10 +220,15 @@ def view(
         print(f"error: no run logs (*.mcap) in {', '.join(map(str, logs))}", file=sys.stderr)
         raise typer.Exit(EXIT_USER_ERROR)
     server = _viewer(host, port)
+    bad = 0
     for f in files:
         entry = server.add_log(f)
         if entry.error:
             err.print(f"error: {entry.error}", markup=False)
+            bad += 1
+    if bad == len(files):
+        server.close()
+        raise typer.Exit(EXIT_USER_ERROR)
     _serve(server, f"{len(files)} run log{'s' if len(files) != 1 else ''}", open_browser)
 
 
@@ -235,9 +240,9 @@ def replay(
     open_browser: Annotated[bool, typer.Option("--open", help="open the viewer in the default web browser")] = False,
 ) -> None:
     """Open a recorded run in the web viewer, with a timeline to scrub through it."""
-    _read(log)
+    record = _read(log)
     server = _viewer(host, port)
-    server.add_log(log)
+    server.add_record(record)
     _serve(server, f"replaying {log}", open_browser)
 
 
@@ -278,7 +283,7 @@ def plot(
         print("error: give -o FIGURE.png (or --list)", file=sys.stderr)
         raise typer.Exit(EXIT_USER_ERROR)
     _guarded(lambda: plot_signals(record, list(signal or []), output, shade=shade, shade_by=shade_by))
-    out.print(f"wrote {output}")
+    out.print(f"wrote {output}", markup=False)
 
 
 @app.command()

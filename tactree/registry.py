@@ -116,8 +116,15 @@ class ConditionInfo:
     kind: Literal["condition"] = "condition"
 
     def watch(self, params: Mapping[str, Any]) -> list[str]:
-        """The names of the logged signals this condition reads, for ``params``."""
-        return [template.format_map(params) for template in self.watches]
+        """The names of the logged signals this condition reads, for ``params`` (a template over a
+        param not known yet — one read from the blackboard — is left out)."""
+        out = []
+        for template in self.watches:
+            try:
+                out.append(template.format_map(params))
+            except (KeyError, IndexError, ValueError):
+                continue
+        return out
 
 
 @dataclass(frozen=True)

@@ -53,6 +53,13 @@ class ParamsBinding:
     context: dict[str, Any] = field(default_factory=dict)
     instance: BaseModel | None = None
 
+    def known_values(self) -> dict[str, Any]:
+        """The params known at load time: all of them, or the defaults and static ones when some come from the blackboard."""
+        if self.instance is not None:
+            return self.instance.model_dump()
+        defaults = {name: f.default for name, f in self.model.model_fields.items() if not f.is_required()}
+        return {**defaults, **self.static}
+
     def resolve(self, read: Reader) -> BaseModel:
         """The params for this start, reading each ``$key`` through ``read``."""
         if self.instance is not None:

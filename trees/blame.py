@@ -14,6 +14,8 @@ from typing import Any
 
 import py_trees
 
+from tactree.trees.jsonable import jsonable
+
 __all__ = ["GuardValue", "Blame", "blame", "node_path"]
 
 Status = py_trees.common.Status
@@ -44,7 +46,7 @@ class Blame:
     guards: list[GuardValue] = field(default_factory=list)
 
     def to_json(self) -> dict[str, Any]:
-        out = asdict(self)
+        out = jsonable(asdict(self))
         out["path"] = " › ".join(self.path)
         return out
 

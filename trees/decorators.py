@@ -26,7 +26,8 @@ class Guarded(py_trees.decorators.Decorator):
     """Checks ``pre`` once when the child starts, ``hold`` on every tick before the
     child is ticked (a failing one halts the child), and ``post`` once the child
     succeeds. The first failing guard fails the node with its name and value.
-    ``last`` holds every guard evaluation of the latest tick (for blame and the run log).
+    ``last`` holds every guard evaluation of the latest tick (for blame and the run log);
+    ``evaluations`` counts the evaluating calls, so an observer can tell a new one from an old.
     """
 
     def __init__(self, name: str, child: Behaviour, ctx: RunContext, pre: Sequence[Guard] = (), hold: Sequence[Guard] = (), post: Sequence[Guard] = ()) -> None:
@@ -34,10 +35,13 @@ class Guarded(py_trees.decorators.Decorator):
         self.ctx = ctx
         self.pre, self.hold, self.post = list(pre), list(hold), list(post)
         self.last: list[tuple[str, GuardResult]] = []
+        self.evaluations = 0
         self._failed: str | None = None
         self._read = blackboard_reader(self, (k for g in (*self.pre, *self.hold, *self.post) for k in g.binding.refs.values()))
 
     def _first_failure(self, guards: Sequence[Guard], phase: str) -> str | None:
+        if guards:
+            self.evaluations += 1
         for guard in guards:
             result = guard.check(self.ctx, self._read)
             self.last.append((f"{phase}:{guard.name}", result))

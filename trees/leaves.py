@@ -34,10 +34,12 @@ class ConditionBehaviour(py_trees.behaviour.Behaviour):
         self.guard = guard
         self.ctx = ctx
         self.last: GuardResult | None = None
+        self.evaluations = 0
         self._read = blackboard_reader(self, guard.binding.refs.values())
 
     def update(self) -> Status:
         self.last = self.guard.check(self.ctx, self._read)
+        self.evaluations += 1
         self.feedback_message = self.last.message
         return Status.SUCCESS if self.last.ok else Status.FAILURE
 

@@ -11,48 +11,26 @@ so a steady tree costs one pass over its nodes per tick.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from typing import Any
 
-import numpy as np
 import py_trees
 
 from tactree.context import BLACKBOARD_NAMESPACE
 from tactree.registry import ConditionInfo, GuardResult
 from tactree.trees.decorators import Guarded
+from tactree.trees.jsonable import jsonable
 from tactree.trees.leaves import ConditionBehaviour
 from tactree.trees.model import GuardSpec, NodeSpec
 
-__all__ = ["node_table", "TreeMonitor", "TickChanges", "jsonable"]
+__all__ = ["node_table", "TreeMonitor", "TickChanges"]
 
 Behaviour = py_trees.behaviour.Behaviour
 _BB_WRITES = {py_trees.blackboard.ActivityType.WRITE.value, py_trees.blackboard.ActivityType.INITIALISED.value}
-_MAX_ITEMS = 2000
-
-
-def jsonable(value: Any) -> Any:
-    """``value`` as plain JSON data (arrays as lists, long sequences cut, unknown objects as text)."""
-    if value is None or isinstance(value, (bool, int, str)):
-        return value
-    if isinstance(value, float):
-        return value if math.isfinite(value) else None
-    if isinstance(value, np.generic):
-        return jsonable(value.item())
-    if isinstance(value, np.ndarray):
-        return jsonable(value.ravel()[:_MAX_ITEMS].tolist() if value.size > _MAX_ITEMS else value.tolist())
-    if isinstance(value, dict):
-        return {str(k): jsonable(v) for k, v in list(value.items())[:_MAX_ITEMS]}
-    if isinstance(value, (list, tuple)):
-        return [jsonable(v) for v in value[:_MAX_ITEMS]]
-    if hasattr(value, "model_dump"):
-        return jsonable(value.model_dump())
-    return str(value)
 
 
 def _guard_row(phase: str, g: GuardSpec) -> dict[str, Any]:
-    instance = g.binding.instance if g.binding is not None else None
-    params = instance.model_dump() if instance is not None else (g.params.plain() if g.params is not None else {})
+    params = g.binding.known_values() if g.binding is not None else (g.params.plain() if g.params is not None else {})
     watches = g.info.watch(params) if isinstance(g.info, ConditionInfo) else []
     return {"phase": phase, "name": g.name, "params": jsonable(params), "watches": watches, "location": str(g.loc)}
 
@@ -92,6 +70,11 @@ def node_table(tree: NodeSpec) -> list[dict[str, Any]]:
     return rows
 
 
+def _number(value: Any) -> Any:
+    """A guard's value as JSON data; the common case, a finite float, without a call to :func:`jsonable`."""
+    return value if type(value) is float and value - value == 0.0 else jsonable(value)
+
+
 @dataclass
 class TickChanges:
     """The differences one tick made: ``status`` rows ``[index, status, feedback]``,
@@ -128,7 +111,7 @@ class TreeMonitor:
                 self._guarded.append((i, b))
         self._chains = [(i, outer[i], inner.get(i, outer[i])) for i in sorted(outer)]
         self._last_state: dict[int, tuple[py_trees.common.Status, str]] = {}
-        self._last_guard: dict[int, object] = {}
+        self._last_guard: dict[int, int] = {}
         py_trees.blackboard.Blackboard.enable_activity_stream(maximum_size=100_000)
 
     def changes(self) -> TickChanges:
@@ -141,18 +124,14 @@ class TreeMonitor:
                 status.append([i, state[0].value, state[1]])
         evals: list[list[Any]] = []
         for i, b in self._guarded:
-            last = b.last  # type: ignore[attr-defined]
-            if last is None or last is self._last_guard.get(i):
+            count = b.evaluations  # type: ignore[attr-defined]
+            if count == self._last_guard.get(i, 0):
                 continue
-            self._last_guard[i] = last
+            self._last_guard[i] = count
+            last = b.last  # type: ignore[attr-defined]
             pairs: list[tuple[str, GuardResult]] = last if isinstance(last, list) else [(f"cond:{b.guard.name}", last)]  # type: ignore[attr-defined]
             for name, r in pairs:
-                value, threshold = r.value, r.threshold
-                if type(value) is not float:
-                    value = jsonable(value)
-                if type(threshold) is not float:
-                    threshold = jsonable(threshold)
-                evals.append([i, name, r.ok, value, threshold, r.message])
+                evals.append([i, name, r.ok, _number(r.value), _number(r.threshold), r.message])
         return TickChanges(status, evals, self._writes())
 
     @staticmethod

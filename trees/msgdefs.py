@@ -125,7 +125,7 @@ JSON_TOPICS: dict[str, tuple[str, dict[str, object]]] = {
     ),
     "/tactree/result": (
         "tactree.Result",
-        {"type": "object", "description": "The run's outcome, as `tactree run --json` writes it."},
+        {"type": "object", "description": "The run's outcome: status, times, ticks, failure (blame), stopped_by, commands left after the halt, seed."},
     ),
 }
 """JSON topics of the run log: topic → (schema name, JSON Schema)."""

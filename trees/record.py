@@ -16,7 +16,6 @@ every consumer. Node indices are those of the node table (``n<index>``).
 
 from __future__ import annotations
 
-import bisect
 import math
 from collections.abc import Iterable
 from dataclasses import dataclass, field
@@ -68,13 +67,6 @@ class RunRecord:
         """The record as the viewer loads it (frames from ``since`` on)."""
         return {"source": self.source, "tree": self.tree, "frames": self.frames[since:], "result": self.result,
                 "warning": self.warning, "frame_count": len(self.frames)}
-
-    def times(self) -> list[float]:
-        return [f["t"] for f in self.frames]
-
-    def frame_at(self, t: float) -> int:
-        """Index of the last frame at or before run time ``t`` (0 if ``t`` is before the first)."""
-        return max(0, bisect.bisect_right(self.times(), t + 1e-12) - 1)
 
     def states(self, upto: int | None = None) -> list[tuple[str, str]]:
         """Every node's (status, feedback) after frame ``upto`` (default: the last)."""

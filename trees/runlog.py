@@ -14,15 +14,17 @@ clock; the ``/tactree/tick`` records carry both as well. Topics:
   (``tactree_msgs/TactileArray``), ``/left/gripper/proximity`` (``sensor_msgs/Range``),
   ``/board/points`` (``sensor_msgs/PointCloud2``), …
 
-Crash safety: the chunk in progress is closed and flushed to the operating
-system at least every ``flush_period`` seconds of wall time (0.25 s by
-default), so after a SIGKILL every record older than that is in the file;
+Crash safety: a background thread closes the chunk in progress and flushes
+it to the operating system every ``flush_period`` seconds of wall time (0.25 s
+by default), even while the tick loop is blocked, so after a SIGKILL every
+record older than that is in the file;
 :mod:`~tactree.trees.logread` reads a file cut off mid-chunk up to the cut.
 """
 
 from __future__ import annotations
 
 import json
+import threading
 import time
 from pathlib import Path
 from typing import IO, Any
@@ -65,7 +67,9 @@ class McapRunLog:
         self._writer = Writer(self._stream, compression=compression)
         self._writer.start(profile=PROFILE, library="tactree")
         self._flush_period = flush_period
-        self._last_flush = time.monotonic()
+        self._lock = threading.Lock()
+        self._stop = threading.Event()
+        self._flusher: threading.Thread | None = None
         self._json: dict[str, int] = {}
         self._ros: dict[str, tuple[int, Any]] = {}
         self._encoders: dict[str, Any] = {}
@@ -95,36 +99,49 @@ class McapRunLog:
         self._writer.add_message(self._json_channel(topic), log_time=_ns(t), data=dumps(payload), publish_time=_ns(wall))
 
     def start(self, tree: TreeInfo) -> None:
-        self._put("/tactree/tree", 0.0, tree.wall_start, tree.to_json())
-        self.flush()
+        with self._lock:
+            self._put("/tactree/tree", 0.0, tree.wall_start, tree.to_json())
+            self._writer.flush()
+        if self._flush_period > 0:
+            self._flusher = threading.Thread(target=self._flush_loop, name="tactree-log-flush", daemon=True)
+            self._flusher.start()
+
+    def _flush_loop(self) -> None:
+        """Flush every ``flush_period`` of wall time, whether or not the tick loop is busy or blocked."""
+        while not self._stop.wait(self._flush_period):
+            self.flush()
 
     def frame(self, frame: Frame) -> None:
         c = frame.changes
-        self._put("/tactree/tick", frame.t, frame.wall, {"tick": frame.tick, "t": frame.t, "wall": frame.wall, "status": c.status})
-        if c.evals:
-            self._put("/tactree/guards", frame.t, frame.wall, {"tick": frame.tick, "t": frame.t, "evals": c.evals})
-        if c.writes:
-            self._put("/tactree/blackboard", frame.t, frame.wall, {"tick": frame.tick, "t": frame.t, "writes": c.writes})
         log_time, wall = _ns(frame.t), _ns(frame.wall)
-        for sample in frame.samples:
-            channel, encoder = self._ros_channel(sample)
-            self._writer.add_message(channel, log_time=log_time, data=encoder(sample.message), publish_time=wall)
-        if time.monotonic() - self._last_flush >= self._flush_period:
-            self.flush()
+        with self._lock:
+            self._put("/tactree/tick", frame.t, frame.wall, {"tick": frame.tick, "t": frame.t, "wall": frame.wall, "status": c.status})
+            if c.evals:
+                self._put("/tactree/guards", frame.t, frame.wall, {"tick": frame.tick, "t": frame.t, "evals": c.evals})
+            if c.writes:
+                self._put("/tactree/blackboard", frame.t, frame.wall, {"tick": frame.tick, "t": frame.t, "writes": c.writes})
+            for sample in frame.samples:
+                channel, encoder = self._ros_channel(sample)
+                self._writer.add_message(channel, log_time=log_time, data=encoder(sample.message), publish_time=wall)
+            if self._flush_period <= 0:
+                self._writer.flush()
 
     def flush(self) -> None:
         """Close the chunk in progress and hand everything to the operating system."""
-        self._writer.flush()
-        self._last_flush = time.monotonic()
+        with self._lock:
+            if not self._closed:
+                self._writer.flush()
 
     def finish(self, result: dict[str, Any] | None) -> None:
         """Write the result record (none if the run broke off) and the summary, and close the file."""
-        if self._closed:
-            return
-        self._closed = True
-        try:
-            if result is not None:
-                self._put("/tactree/result", result.get("sim_time", 0.0), time.time(), result)
-            self._writer.finish()
-        finally:
-            self._stream.close()
+        self._stop.set()
+        with self._lock:
+            if self._closed:
+                return
+            self._closed = True
+            try:
+                if result is not None:
+                    self._put("/tactree/result", result.get("sim_time", 0.0), time.time(), result)
+                self._writer.finish()
+            finally:
+                self._stream.close()

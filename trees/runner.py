@@ -77,20 +77,22 @@ def run_tree(
     for watching it live) without changing what it computes.
     """
     if rate <= 0:
+        if watch is not None:
+            watch.finish(None)
         raise ValueError("tick rate must be positive")
     period = 1.0 / rate
     tree = py_trees.trees.BehaviourTree(root)
-    # py_trees enforces a setup timeout with a signal, which only the main thread may install
-    main = threading.current_thread() is threading.main_thread()
-    tree.setup(timeout=15.0 if main else py_trees.common.Duration.INFINITE)
     start_wall = time.perf_counter()
     ticks = 0
     stopped_by = "tree"
     forced_reason: str | None = None
     wall_per_tick = period if realtime else (period / pace if pace else 0.0)
-    if watch is not None:
-        watch.start()
     try:
+        # py_trees enforces a setup timeout with a signal, which only the main thread may install
+        main = threading.current_thread() is threading.main_thread()
+        tree.setup(timeout=15.0 if main else py_trees.common.Duration.INFINITE)
+        if watch is not None:
+            watch.start()
         while True:
             tree.tick()
             ticks += 1

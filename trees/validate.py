@@ -66,7 +66,7 @@ class _Checker:
         for kind in ("pre", "hold", "post"):
             guards = getattr(node, kind)
             if guards is None and defaults is not None and node.binding is not None:
-                values = _param_values(node.binding)
+                values = node.binding.known_values()
                 guards = [GuardSpec(g.name, Located.from_plain(_fill(g.params, values), node.loc), node.loc, field_path(node.path, kind))
                           for g in getattr(defaults, kind)]
                 setattr(node, kind, guards)
@@ -104,14 +104,6 @@ class _Checker:
         return ParamsBinding(model, instance=instance)
 
 
-def _param_values(binding: ParamsBinding) -> dict[str, Any]:
-    """The params known at load time: all of them, or the defaults and static ones when some come from the blackboard."""
-    if binding.instance is not None:
-        return binding.instance.model_dump()
-    defaults = {name: f.default for name, f in binding.model.model_fields.items() if not f.is_required()}
-    return {**defaults, **binding.static}
-
-
 def _fill(params: Mapping[str, Any], values: dict[str, Any]) -> dict[str, Any]:
     """A default guard's params with ``"{field}"`` templates filled from the skill's params."""
     out = {}
@@ -126,7 +118,7 @@ def _resources(node: NodeSpec) -> dict[tuple[str, str], NodeSpec]:
     out: dict[tuple[str, str], NodeSpec] = {}
     for leaf in node.walk():
         if isinstance(leaf.info, SkillInfo) and leaf.binding is not None:
-            for res, value in leaf.info.resources_for(_param_values(leaf.binding)).items():
+            for res, value in leaf.info.resources_for(leaf.binding.known_values()).items():
                 out.setdefault((res, value), leaf)
     return out
 

@@ -85,7 +85,7 @@ def test_active_spans_follow_the_first_running_leaf_of_every_frame(record) -> No
     for k in range(len(record.frames)):
         running = [i for i, (status, _) in enumerate(record.states(k)) if status == "RUNNING" and i in leaves]
         expected.append(min(running) if running else None)
-    times = record.times()
+    times = [f["t"] for f in record.frames]
     for start, end, node in spans:
         assert node in leaves
         assert start <= end

@@ -18,6 +18,7 @@ from mcap_ros2.decoder import DecoderFactory
 import tactree
 from tactree.trees.logread import read_log
 from tactree.trees.msgdefs import ROS2_TYPES
+from tactree.trees.runlog import McapRunLog
 
 from ..conftest import TASK_SPECS
 
@@ -128,3 +129,25 @@ def test_a_run_killed_at_a_random_moment_leaves_a_readable_log(tmp_path: Path, a
     assert [f["tick"] for f in record.frames] == list(range(1, len(record.frames) + 1))
     assert record.frames[-1]["wall"] >= killed_at - 1.0, "everything logged more than 1 s before the kill is in the file"
     assert record.states()[0][0] == "RUNNING"
+
+
+def test_the_log_is_flushed_while_the_tick_loop_is_blocked(tmp_path: Path) -> None:
+    """A tick loop stuck in a long computation still has its earlier ticks on disk within the flush period."""
+    log = tmp_path / "blocked.mcap"
+    seen: list[int] = []
+
+    class Blocker:
+        def start(self, tree) -> None: ...
+        def finish(self, result) -> None: ...
+
+        def frame(self, frame) -> None:
+            if frame.tick == 5:
+                time.sleep(0.8)  # the loop is blocked here; only the flusher can write
+                snapshot = tmp_path / "snapshot.mcap"
+                snapshot.write_bytes(log.read_bytes())
+                seen.extend(f["tick"] for f in read_log(snapshot).frames)
+
+    spec = tmp_path / "short.yaml"
+    spec.write_text("tactree: 1\nname: short\ntree:\n  skill: wait\n  duration: 0.5s\n")
+    tactree.run(spec, backend="dryrun", observers=[McapRunLog(log, flush_period=0.2), Blocker()])
+    assert seen == [1, 2, 3, 4, 5]

@@ -70,3 +70,26 @@ def test_an_internal_error_in_the_loop_still_closes_the_log(write_spec, tmp_path
     assert record.warning is not None and "no result record" in record.warning
     assert "cut off" not in record.warning  # the file was finished properly
     assert not backend.active_commands()
+
+
+def test_a_guard_with_a_blackboard_param_is_logged_with_what_it_watches(write_spec, tmp_path: Path) -> None:
+    spec = write_spec("""
+        tactree: 1
+        name: guard from the blackboard
+        tree:
+          sequence:
+            - planner: grasp_height
+              branch: LU11
+              wires: 3
+              out: z
+            - skill: wait
+              name: Guarded wait
+              duration: 0.2s
+              hold: [{condition: force_below, limit: $z}]
+    """)
+    log = tmp_path / "bb.mcap"
+    result = tactree.run(spec, backend="dryrun", log=log)
+    record = read_log(log)
+    assert record.result is not None and record.result["status"] == result.status
+    guarded = next(n for n in record.nodes if n["label"] == "Guarded wait")
+    assert guarded["guards"][0]["watches"] == ["/left/wrench.force.norm"]  # arm left by default; limit from $z

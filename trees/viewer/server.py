@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import ipaddress
 import json
+import socket
 import threading
 from dataclasses import dataclass
 from http import HTTPStatus
@@ -73,8 +74,9 @@ class ViewerServer:
         self.runs: dict[str, _Run] = {}
         self._lock = threading.Lock()
         self._assets = {name: (_STATIC / name).read_bytes() for name in ASSETS}
+        server_class = _IPv6Server if ":" in host else ThreadingHTTPServer
         try:
-            self.httpd = ThreadingHTTPServer((host, port), _handler_for(self))
+            self.httpd = server_class((host, port), _handler_for(self))
         except OSError as exc:
             raise TactreeError(f"cannot serve the viewer on {host}:{port}: {exc.strerror or exc}") from None
         self.httpd.daemon_threads = True
@@ -89,12 +91,15 @@ class ViewerServer:
 
     def add_log(self, path: str | Path) -> _Run:
         """Load a run log; one that cannot be read is listed with its error (and shown as an error page)."""
-        run = _Run(id=str(len(self.runs)), title=str(path))
         try:
-            run.record = read_log(path)
+            return self.add_record(read_log(path))
         except TactreeError as exc:
-            run.error = str(exc)
-        self.runs[run.id] = run
+            run = self.runs[str(len(self.runs))] = _Run(id=str(len(self.runs)), title=str(path), error=str(exc))
+            return run
+
+    def add_record(self, record: RunRecord) -> _Run:
+        """Serve a run already read."""
+        run = self.runs[str(len(self.runs))] = _Run(id=str(len(self.runs)), title=record.source, record=record)
         return run
 
     def add_live(self, live: LiveRun, title: str) -> _Run:
@@ -125,6 +130,10 @@ class ViewerServer:
                 except TactreeError as exc:
                     run.error = f"cannot draw the tree: {exc}"
         return {**run.summary(), "record": record, "svg": run.svg, "style": {"status": STATUS_STYLE, "kind": KIND_STYLE}}
+
+
+class _IPv6Server(ThreadingHTTPServer):
+    address_family = socket.AF_INET6
 
 
 def _is_loopback(host: str) -> bool:
@@ -188,7 +197,7 @@ def _handler_for(server: ViewerServer) -> type[BaseHTTPRequestHandler]:
                     self._json(HTTPStatus.UNPROCESSABLE_ENTITY if run.error else HTTPStatus.OK, payload)
                 elif parts[3:] == ["events"] and run.live is not None:
                     since = parse_qs(url.query).get("since", ["0"])[0]
-                    self._events(run.live, int(since) if since.isascii() and since.isdigit() else 0)
+                    self._events(run.live, int(since) if since.isascii() and since.isdigit() and len(since) <= 12 else 0)
                 else:
                     self._not_found()
             else:

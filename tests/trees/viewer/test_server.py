@@ -396,3 +396,18 @@ def test_closing_a_server_that_was_never_started_returns():
         closer.join(timeout=3.0)
         server.httpd.server_close()
     assert not hung, "ViewerServer.close() blocks forever when start() was never called"
+
+
+def test_an_ipv6_loopback_viewer_answers_on_it() -> None:
+    server = ViewerServer(host="::1", port=0)
+    server.start()
+    try:
+        port = server.httpd.server_address[1]
+        assert server.loopback and server.url == f"http://[::1]:{port}/"
+        conn = http.client.HTTPConnection("::1", port, timeout=10)
+        conn.request("GET", "/api/runs", headers={"Host": f"[::1]:{port}"})
+        response = conn.getresponse()
+        assert response.status == 200 and json.loads(response.read()) == []
+        conn.close()
+    finally:
+        server.close()
