@@ -75,12 +75,14 @@ def run(
     log: str | Path | None = None,
     observers: Sequence[RunObserver] = (),
     pace: float | None = None,
+    sensor_rate: float = 50.0,
 ) -> RunResult:
     """Load (if given a path), compile and run a spec to its end; the backend is closed afterwards.
 
     ``log`` writes the run to an MCAP file (:mod:`tactree.trees.runlog`);
     ``observers`` (live views) see every tick; ``pace`` slows a simulated run
-    to that multiple of real time.
+    to that multiple of real time; ``sensor_rate`` [Hz] is how often the
+    sensors are logged (at most once a tick).
     """
     from tactree.backends import create_backend
     from tactree.trees.runlog import McapRunLog
@@ -94,7 +96,7 @@ def run(
         root = compile(loaded, world)
         watchers = [*observers, *([McapRunLog(log)] if log is not None else [])]
         try:
-            watch = RunWatch(loaded, root, world, watchers, rate=rate, seed=seed) if watchers else None
+            watch = RunWatch(loaded, root, world, watchers, rate=rate, seed=seed, sensor_period=1.0 / sensor_rate) if watchers else None
         except BaseException:
             for o in watchers:
                 with contextlib.suppress(Exception):

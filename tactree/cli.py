@@ -151,6 +151,7 @@ def run(
     port: Annotated[int, typer.Option("--port", help="viewer port (0: any free one)", min=0, max=65535)] = 8765,
     pace: Annotated[float | None, typer.Option("--pace", help="run a simulation at this multiple of real time [default: 1 with --view, else as fast as possible]", min=0.001)] = None,
     open_browser: Annotated[bool, typer.Option("--open", help="open the viewer in the default web browser")] = False,
+    sensor_rate: Annotated[float, typer.Option("--sensor-rate", help="log the sensors this often [Hz] (at most once a tick)", min=0.01)] = 50.0,
 ) -> None:
     """Run a spec to its end; exit 0 on SUCCESS, 1 on FAILURE, 2 on an invalid spec."""
     import tactree
@@ -174,7 +175,8 @@ def run(
         if open_browser:
             _open_page(server.url)
     result = _guarded(lambda: tactree.run(spec, backend=chosen, seed=seed, rate=rate, max_time=max_time, log=log_path,
-                                          observers=observers, pace=pace if pace is not None else (1.0 if view else None)))
+                                          observers=observers, pace=pace if pace is not None else (1.0 if view else None),
+                                          sensor_rate=sensor_rate))
     data = {"spec": str(spec), "backend": chosen, "log": str(log_path) if log_path else None, **result.to_json()}
     if json_out is not None:
         try:

@@ -318,3 +318,16 @@ def test_run_view_serves_the_live_run_and_stays_up_until_ctrl_c(logs) -> None:
     assert code == 0, err
     assert "SUCCESS" in out
     assert "Traceback" not in err
+
+
+def test_sensor_rate_sets_how_often_sensors_are_logged(tmp_path) -> None:
+    spec = tmp_path / "wait.yaml"
+    spec.write_text("tactree: 1\nname: wait\ntree:\n  skill: wait\n  duration: 1s\n")
+    log = tmp_path / "slow.mcap"
+    proc = subprocess.run([sys.executable, "-m", "tactree", "run", str(spec), "--log", str(log), "--sensor-rate", "10"],
+                          capture_output=True, text=True, check=False)
+    assert proc.returncode == 0, proc.stderr
+    record = read_log(log)
+    ts, _ = record.series("/left/wrench.force.norm")
+    assert len(record.frames) == 51 and len(ts) == 11  # 1 s at 50 Hz ticks, sensors at 10 Hz
+    assert all(abs((b - a) - 0.1) < 1e-6 for a, b in zip(ts, ts[1:], strict=False))
