@@ -94,17 +94,17 @@ class ViewerServer:
         try:
             return self.add_record(read_log(path))
         except TactreeError as exc:
-            run = self.runs[str(len(self.runs))] = _Run(id=str(len(self.runs)), title=str(path), error=str(exc))
-            return run
+            return self._add(title=str(path), error=str(exc))
 
     def add_record(self, record: RunRecord) -> _Run:
         """Serve a run already read."""
-        run = self.runs[str(len(self.runs))] = _Run(id=str(len(self.runs)), title=record.source, record=record)
-        return run
+        return self._add(title=record.source, record=record)
 
     def add_live(self, live: LiveRun, title: str) -> _Run:
-        run = _Run(id=str(len(self.runs)), title=title, live=live)
-        self.runs[run.id] = run
+        return self._add(title=title, live=live)
+
+    def _add(self, **fields: Any) -> _Run:
+        run = self.runs[str(len(self.runs))] = _Run(id=str(len(self.runs)), **fields)
         return run
 
     def start(self) -> None:
