@@ -2,13 +2,13 @@
 # Prepare a fresh machine for tactree: system packages (apt, when root), a
 # virtual environment in .venv, and tactree installed into it in editable mode
 # with its development extras. Idempotent: a second call only checks.
-#   bootstrap.sh        what running tactree needs (graphviz draws trees)
+#   bootstrap.sh        what running tactree needs (graphviz draws trees; Mesa's EGL renders MuJoCo headless)
 #   bootstrap.sh test   also what the tests need (chromium + chromedriver for the viewer's browser tests)
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$here"
 
-apt_packages=(graphviz)
+apt_packages=(graphviz libegl1 libegl-mesa0 libgl1-mesa-dri libgles2)
 if [ "${1:-}" = test ]; then
   apt_packages+=(chromium chromium-driver)
 fi

@@ -17,12 +17,14 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from tactree import task_specs
 from tactree.backend import Pose
+from tactree.sim.faults import SimFaults
 from tactree.trees.diagnostics import Diagnostics, did_you_mean
 from tactree.trees.modelcheck import validate_located
 from tactree.trees.source import Located, load_yaml
-from tactree.trees.units import AngleDeg, Length
+from tactree.trees.units import AngleDeg, Force, Length
 
-__all__ = ["PoseSpec", "ConnectorType", "Branch", "Holder", "Clip", "Cell", "load_cell", "DEFAULT_CELL"]
+__all__ = ["PoseSpec", "ConnectorType", "Branch", "Holder", "Clip", "ArmMount", "WireModel", "CameraSpec", "SimSettings", "Cell",
+           "load_cell", "DEFAULT_CELL"]
 
 DEFAULT_CELL = Path(task_specs.__file__).resolve().parent / "cells" / "harness_3branch.yaml"
 """The thesis's three-branch automotive harness cell (MO6, LU11, LU10)."""
@@ -43,12 +45,21 @@ class PoseSpec(_Strict):
 
 
 class ConnectorType(_Strict):
-    """Geometry of a connector housing (Eq. 3.5 symbols in brackets)."""
+    """Geometry of a connector housing (Eq. 3.5 symbols in brackets).
+
+    The housing stands on its holder with its length ``l`` vertical; wire ``k``
+    (k = 0, 1, …) leaves its back face (+x) at height −l/2 + e + p·k above the
+    housing centre, so the wires lie one above the other as Eq. 3.5 counts them.
+    """
 
     poles: Annotated[int, Field(ge=1, le=64)]
     length: Annotated[Length, Field(gt=0, description="housing length along the wire axis [l]")]
     first_wire_offset: Annotated[Length, Field(ge=0, description="offset to the first wire [e]")]
     pitch: Annotated[Length, Field(gt=0, description="wire pitch [p]")]
+    width: Annotated[Length, Field(gt=0, description="housing width between the gripper fingers")] = 0.012
+    depth: Annotated[Length, Field(gt=0, description="housing depth from front to the wire exit face")] = 0.014
+    mass: Annotated[float, Field(gt=0, le=1.0, description="housing mass [kg]")] = 0.012
+    grasp_height: Annotated[Length, Field(description="height of the finger-pad centre above the housing centre when held")] = 0.008
 
 
 class Branch(_Strict):
@@ -61,12 +72,16 @@ class Branch(_Strict):
 
 
 class Holder(_Strict):
-    """A snap-fit connector holder on the board (§3.3.4)."""
+    """A snap-fit connector holder on the board (§3.3.4).
+
+    ``pose`` is where the connector's centre sits once locked.
+    """
 
     branch: str
     pose: PoseSpec
     insertion_axis: Annotated[list[float], Field(min_length=3, max_length=3)] = [0.0, 0.0, -1.0]
     seat_depth: Annotated[Length, Field(gt=0)] = 0.008
+    tab_force: Annotated[Force, Field(gt=0, le=100, description="force bending one snap-fit tab by its travel (Eq. 3.3)")] = 10.6
 
 
 class Clip(_Strict):
@@ -80,6 +95,42 @@ class Board(_Strict):
     height: Length = 0.0
 
 
+class ArmMount(_Strict):
+    """One UR5e of the cell: where its base stands, its home joint angles and what it carries (§3.2)."""
+
+    base: PoseSpec
+    home: Annotated[list[AngleDeg], Field(min_length=6, max_length=6, description="home joint angles (bare deg)")]
+    tool: Literal["gripper", "taping_gun"]
+
+
+class WireModel(_Strict):
+    """A wire as a deformable linear object: a chain of capsules joined by elastic ball joints."""
+
+    radius: Annotated[Length, Field(gt=0, le=0.01)] = 0.0012
+    segment_length: Annotated[Length, Field(gt=0.002, le=0.1)] = 0.025
+    bend_stiffness: Annotated[float, Field(gt=0, description="joint stiffness per joint [N·m/rad]")] = 0.004
+    damping: Annotated[float, Field(ge=0, description="joint damping [N·m·s/rad]")] = 0.0005
+    mass_per_length: Annotated[float, Field(gt=0, description="[kg/m]")] = 0.024
+    friction: Annotated[float, Field(gt=0, le=3)] = 0.5
+
+
+class CameraSpec(_Strict):
+    """The depth camera over the board (Zivid-like, §3.3.8), looking straight down from ``xyz``."""
+
+    xyz: Annotated[list[Length], Field(min_length=3, max_length=3)] = [0.0, 0.0, 1.2]
+    width: Annotated[int, Field(ge=16, le=2048)] = 320
+    height: Annotated[int, Field(ge=16, le=2048)] = 240
+    fovy: Annotated[AngleDeg, Field(gt=0, lt=3.1)] = 0.785
+    max_range: Annotated[Length, Field(gt=0)] = 2.0
+
+
+class SimSettings(_Strict):
+    """Physics settings of the MuJoCo cell; ``fidelity`` picks a preset (see :mod:`tactree.sim.scene`)."""
+
+    timestep: Annotated[float, Field(gt=0, le=0.01)] = 0.002
+    fidelity: Literal["fast", "high"] = "fast"
+
+
 class Cell(_Strict):
     """A validated cell description."""
 
@@ -90,6 +141,11 @@ class Cell(_Strict):
     branches: dict[str, Branch]
     holders: dict[str, Holder]
     clips: dict[str, Clip]
+    arms: dict[str, ArmMount] = {}
+    wire: WireModel = WireModel()
+    camera: CameraSpec = CameraSpec()
+    sim: SimSettings = SimSettings()
+    faults: SimFaults | None = Field(None, description="default uncertainty of this cell in simulation")
     source: str = ""
 
     def connector(self, branch: str) -> ConnectorType:

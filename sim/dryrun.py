@@ -281,8 +281,8 @@ class DryrunBackend:
         return [f for f in self.faults.signals if f.signal == signal and f.device == device and f.start <= t < f.end]
 
     def _seat_depth_reached(self, arm: DryrunArm) -> float:
-        p = arm._p
         for holder in self.cell.holders.values():
+            p = arm._p - np.array([0.0, 0.0, self.cell.connector(holder.branch).grasp_height])
             seat = np.asarray(holder.pose.xyz) + np.asarray(self.faults.holder_offsets.get(holder.branch, (0, 0, 0)))
             axis = np.asarray(holder.insertion_axis, dtype=float)
             axis /= np.linalg.norm(axis)

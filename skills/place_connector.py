@@ -1,9 +1,12 @@
 """PC — pick a branch from the warehouse and lock its connector in its holder (§3.2.1, §3.4.1).
 
-The connector is carried above its holder and pushed along the holder's
-insertion axis at ``vel_max`` while the tactile indicator ‖I_c‖ (Eq. 3.1–3.2)
-is watched: passing ``indicator_threshold`` means the snap-fit tabs gave way
-and the connector locked (0.20 mm LU11, 0.25 mm LU10, 0.30 mm MO6 in §3.4.1).
+The connector is grasped at its ``grasp_height`` (cell data), carried above
+its holder and pushed along the holder's insertion axis at ``vel_max`` while
+the tactile indicator ‖I_c‖ (Eq. 3.1–3.2) is watched. The rest position
+(x_c0, y_c0) of Eq. 3.1 is the centroid of the loaded pad once the connector
+is held and before it touches the holder. Passing ``indicator_threshold``
+means the snap-fit tabs gave way and the connector bottomed in its seat
+(0.20 mm LU11, 0.25 mm LU10, 0.30 mm MO6 in §3.4.1).
 Reaching ``max_travel`` first, or a wrist force at the slip limit (≈ 28 N,
 Fig. 3.4), fails the skill with the values seen.
 """
@@ -15,7 +18,7 @@ from typing import Annotated
 import numpy as np
 from pydantic import Field
 
-from tactree.perception.tactile_indicator import indicator_norm
+from tactree.perception.tactile_indicator import centroid, indicator_norm
 from tactree.skills.base import Program, SkillBehaviour, skill
 from tactree.skills.common import ArmName, GripForce, MotionParams, approach, retreat, set_gripper
 from tactree.trees.refs import BranchName
@@ -49,26 +52,30 @@ class PlaceConnector(SkillBehaviour):
         arm, gripper = backend.arms[p.arm], backend.grippers[p.arm]
         cell = self.ctx.cell
         branch = cell.branches[p.connector]
+        conn = cell.connector(p.connector)
         holder = cell.holder_for(p.connector)
+        lift = (0.0, 0.0, conn.grasp_height)
 
-        yield from set_gripper(gripper, 0.04)
-        yield from approach(arm, branch.warehouse.pose(), p.approach_height, p.speed)
+        yield from set_gripper(gripper, conn.width + 0.02)
+        yield from approach(arm, branch.warehouse.pose().offset(lift), p.approach_height, p.speed)
         yield from set_gripper(gripper, 0.0, force=p.grip_force)
         yield from retreat(arm, p.approach_height, p.speed)
 
         axis = np.asarray(holder.insertion_axis, dtype=float)
         axis /= np.linalg.norm(axis)
-        seat = holder.pose.pose()
-        start = seat.offset(tuple(-axis * holder.seat_depth))
+        locked = holder.pose.pose().offset(tuple(-axis * conn.grasp_height))
+        start = locked.offset(tuple(-axis * holder.seat_depth))
         yield arm.move_to(start.offset(tuple(-axis * p.approach_height)), p.speed)
         yield arm.move_to(start, p.speed)
+        yield self.sleep(0.2)  # let the carried branch stop swinging before the pad's rest position is taken
+        rest = centroid(gripper.tactile())
 
         begin = np.asarray(arm.pose().p_world)
         insertion = self.send(arm.move_linear(tuple(axis), abs(p.vel_max) or 0.01, p.max_travel))
         peak = 0.0
         while True:
             travel = float(np.linalg.norm(np.asarray(arm.pose().p_world) - begin))
-            value = indicator_norm(gripper.tactile())
+            value = indicator_norm(gripper.tactile(), rest)
             peak = max(peak, value)
             force = arm.wrench().force_norm
             if value >= p.indicator_threshold:

@@ -24,6 +24,7 @@ from tactree.trees.model import Spec
 from tactree.trees.runner import RunResult
 
 if TYPE_CHECKING:
+    from tactree.trees.source import Located
     from tactree.trees.watch import RunObserver
 
 __version__ = "0.1.0"
@@ -76,13 +77,15 @@ def run(
     observers: Sequence[RunObserver] = (),
     pace: float | None = None,
     sensor_rate: float = 50.0,
+    faults: Located | None = None,
 ) -> RunResult:
     """Load (if given a path), compile and run a spec to its end; the backend is closed afterwards.
 
     ``log`` writes the run to an MCAP file (:mod:`tactree.trees.runlog`);
     ``observers`` (live views) see every tick; ``pace`` slows a simulated run
     to that multiple of real time; ``sensor_rate`` [Hz] is how often the
-    sensors are logged (at most once a tick).
+    sensors are logged (at most once a tick); ``faults`` (a parsed YAML
+    mapping) replaces the spec's ``faults:`` block when a backend is created here.
     """
     from tactree.backends import create_backend
     from tactree.trees.runlog import McapRunLog
@@ -90,7 +93,7 @@ def run(
     from tactree.trees.watch import RunWatch
 
     loaded = spec if isinstance(spec, Spec) else load(spec)
-    world = create_backend(backend, loaded, seed) if isinstance(backend, str) else backend
+    world = create_backend(backend, loaded, seed, faults) if isinstance(backend, str) else backend
     clear_blackboard()
     try:
         root = compile(loaded, world)

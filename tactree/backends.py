@@ -2,36 +2,41 @@
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import Literal, TypeVar
+
+from pydantic import BaseModel
 
 from tactree.backend import Backend
 from tactree.errors import BackendError
 from tactree.trees.diagnostics import Diagnostics
 from tactree.trees.model import Spec
 from tactree.trees.modelcheck import validate_located
+from tactree.trees.source import Located
 
 __all__ = ["BACKENDS", "BackendName", "DEFAULT_BACKEND", "create_backend"]
 
+M = TypeVar("M", bound=BaseModel)
 BackendName = Literal["dryrun", "sim", "ros2"]
 BACKENDS: tuple[BackendName, ...] = ("dryrun", "sim", "ros2")
-DEFAULT_BACKEND: BackendName = "dryrun"
-"""The best backend this release ships; becomes ``sim`` once the MuJoCo backend lands."""
+DEFAULT_BACKEND: BackendName = "sim"
+"""The MuJoCo harness cell; ``dryrun`` is the light kinematic world for tree-logic tests."""
 
 
-def create_backend(name: str, spec: Spec, seed: int | None = None) -> Backend:
-    """A fresh backend for ``spec``'s cell, with the spec's ``faults:`` applied."""
+def create_backend(name: str, spec: Spec, seed: int | None = None, faults: Located | None = None) -> Backend:
+    """A fresh backend for ``spec``'s cell with faults applied: ``faults`` (a ``--faults`` file) over the spec's, over the cell's."""
+    block = faults if faults is not None else spec.faults
     if name == "dryrun":
         from tactree.sim.dryrun import DryrunBackend, DryrunFaults
 
-        faults = DryrunFaults()
-        if spec.faults is not None:
-            diags = Diagnostics()
-            checked = validate_located(DryrunFaults, spec.faults, diags, "faults")
-            diags.raise_if_any()
-            faults = checked or faults
-        return DryrunBackend(spec.cell, faults)
+        return DryrunBackend(spec.cell, _checked(DryrunFaults, block) or DryrunFaults())
     if name == "sim":
-        raise BackendError("backend `sim`: the MuJoCo simulation backend is not in this release yet; use `--backend dryrun`")
+        try:
+            from tactree.sim.backend import SimBackend
+        except ImportError as exc:
+            raise BackendError(f"backend `sim` needs MuJoCo: {exc}") from exc
+        from tactree.sim.faults import SimFaults
+
+        return SimBackend(spec.cell, _checked(SimFaults, block), seed)
     if name == "ros2":
         try:
             import rclpy  # noqa: F401
@@ -39,3 +44,13 @@ def create_backend(name: str, spec: Spec, seed: int | None = None) -> Backend:
             raise BackendError("backend `ros2` needs ROS 2 Jazzy's `rclpy`, which is not installed here") from exc
         raise BackendError("backend `ros2`: the ROS 2 mapping of the backend interface is not in this release yet")
     raise BackendError(f"unknown backend `{name}`; choose one of {', '.join(BACKENDS)}")
+
+
+def _checked(model: type[M], block: Located | None) -> M | None:
+    """Validate a ``faults:`` block against the backend's schema; errors carry the block's file:line:col."""
+    if block is None:
+        return None
+    diags = Diagnostics()
+    checked = validate_located(model, block, diags, "faults")
+    diags.raise_if_any()
+    return checked

@@ -13,6 +13,7 @@ import os
 import sys
 import time
 from collections.abc import Callable
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Annotated, Any, TypeVar
 
@@ -21,7 +22,7 @@ from rich.console import Console
 from rich.table import Table
 from rich.text import Text
 
-from tactree.errors import SpecError, TactreeError
+from tactree.errors import BackendError, SpecError, TactreeError
 
 __all__ = ["app", "main"]
 
@@ -49,6 +50,43 @@ def _report(exc: TactreeError) -> None:
         print(f"{n} error{'s' if n != 1 else ''}", file=sys.stderr)
     else:
         print(f"error: {exc}", file=sys.stderr)
+
+
+@dataclass
+class _World:
+    spec: Any
+    backend: Any
+
+
+def _world(spec: Path, backend: str, seed: int | None, faults: Path | None, video: Path | None, camera: str, viewer: bool) -> _World:
+    """Load the spec and build its backend with the run options that act on the world (faults, video, viewer)."""
+    import tactree
+    from tactree.backends import create_backend
+    from tactree.trees.diagnostics import Diagnostics
+    from tactree.trees.source import load_yaml
+
+    loaded = tactree.load(spec)
+    block = None
+    if faults is not None:
+        diags = Diagnostics()
+        block = load_yaml(faults, diags)
+        diags.raise_if_any()
+    if (video is not None or viewer) and backend != "sim":
+        raise BackendError(f"--video and --viewer need the `sim` backend, not `{backend}`")
+    world = create_backend(backend, loaded, seed, block)
+    try:
+        if video is not None:
+            from tactree.sim.backend import record_video
+
+            record_video(world, video, camera)  # type: ignore[arg-type]
+        if viewer:
+            from tactree.sim.interactive import open_viewer
+
+            open_viewer(world)  # type: ignore[arg-type]
+    except BaseException:
+        world.close()
+        raise
+    return _World(loaded, world)
 
 
 def _guarded(action: Callable[[], T]) -> T:
@@ -152,6 +190,10 @@ def run(
     pace: Annotated[float | None, typer.Option("--pace", help="run a simulation at this multiple of real time [default: 1 with --view, else as fast as possible]", min=0.001)] = None,
     open_browser: Annotated[bool, typer.Option("--open", help="open the viewer in the default web browser")] = False,
     sensor_rate: Annotated[float, typer.Option("--sensor-rate", help="log the sensors this often [Hz] (at most once a tick)", min=0.01)] = 50.0,
+    faults: Annotated[Path | None, typer.Option("--faults", help="YAML file of faults/uncertainty (replaces the spec's `faults:`)")] = None,
+    video: Annotated[Path | None, typer.Option("--video", help="record the simulated run to this MP4 file (headless)")] = None,
+    video_camera: Annotated[str, typer.Option("--video-camera", help="overview (fixed) | follow (tracks the routing arm)")] = "overview",
+    viewer: Annotated[bool, typer.Option("--viewer", help="open MuJoCo's interactive viewer (needs a display)")] = False,
 ) -> None:
     """Run a spec to its end; exit 0 on SUCCESS, 1 on FAILURE, 2 on an invalid spec."""
     import tactree
@@ -174,8 +216,9 @@ def run(
         out.print(f"viewer: {server.url}")
         if open_browser:
             _open_page(server.url)
-    result = _guarded(lambda: tactree.run(spec, backend=chosen, seed=seed, rate=rate, max_time=max_time, log=log_path,
-                                          observers=observers, pace=pace if pace is not None else (1.0 if view else None),
+    world = _guarded(lambda: _world(spec, chosen, seed, faults, video, video_camera, viewer))
+    result = _guarded(lambda: tactree.run(world.spec, backend=world.backend, seed=seed, rate=rate, max_time=max_time, log=log_path,
+                                          observers=observers, pace=pace if pace is not None else (1.0 if view or viewer else None),
                                           sensor_rate=sensor_rate))
     data = {"spec": str(spec), "backend": chosen, "log": str(log_path) if log_path else None, **result.to_json()}
     if json_out is not None:
@@ -194,6 +237,8 @@ def run(
         err.print(f"warning: {warning}", markup=False)
     if log_path is not None:
         out.print(f"log: {log_path}", markup=False)
+    if video is not None:
+        out.print(f"video: {video}", markup=False)
     if server is not None:
         server.httpd.shutdown()
         _serve(server, "the run is over")

@@ -8,31 +8,43 @@ board:
   height: 0.0
 
 connector_types:
-  MO6:  {poles: 6, length: 0.032, first_wire_offset: 0.0045, pitch: 0.0046}
-  LU11: {poles: 3, length: 0.022, first_wire_offset: 0.0040, pitch: 0.0050}
-  LU10: {poles: 2, length: 0.018, first_wire_offset: 0.0040, pitch: 0.0050}
+# width/depth: the housing between the fingers / front to wire exit face;
+# grasp_height: where the finger-pad centre holds it, above the housing centre,
+# so the fingertips clear the holder's snap-fit tabs.
+  MO6:  {poles: 6, length: 0.032, first_wire_offset: 0.0045, pitch: 0.0046, width: 0.015, depth: 0.016, mass: 0.018, grasp_height: 0.008}
+  LU11: {poles: 3, length: 0.022, first_wire_offset: 0.0040, pitch: 0.0050, width: 0.012, depth: 0.014, mass: 0.012, grasp_height: 0.013}
+  LU10: {poles: 2, length: 0.018, first_wire_offset: 0.0040, pitch: 0.0050, width: 0.011, depth: 0.012, mass: 0.010, grasp_height: 0.015}
 
 branches:
   MO6:
     connector_type: MO6
     wires: 4
     wire_length: 0.55
-    warehouse: {xyz: [-0.45, 0.40, 0.25], rpy: [0, 0, 0]}
+    warehouse: {xyz: [-0.60, 0.10, 0.20], rpy: [0, 0, 0]}
   LU11:
     connector_type: LU11
     wires: 3
     wire_length: 0.50
-    warehouse: {xyz: [-0.35, 0.40, 0.25], rpy: [0, 0, 0]}
+    warehouse: {xyz: [-0.60, 0.00, 0.20], rpy: [0, 0, 0]}
   LU10:
     connector_type: LU10
     wires: 2
     wire_length: 0.45
-    warehouse: {xyz: [-0.25, 0.40, 0.25], rpy: [0, 0, 0]}
+    warehouse: {xyz: [-0.60, -0.10, 0.20], rpy: [0, 0, 0]}
 
 holders:
-  holder_MO6:  {branch: MO6,  pose: {xyz: [-0.40, 0.15, 0.03]}, seat_depth: 0.010}
-  holder_LU11: {branch: LU11, pose: {xyz: [-0.40, 0.00, 0.03]}, seat_depth: 0.008}
-  holder_LU10: {branch: LU10, pose: {xyz: [-0.40, -0.15, 0.03]}, seat_depth: 0.008}
+  holder_MO6:  {branch: MO6,  pose: {xyz: [-0.40, 0.15, 0.03]}, seat_depth: 0.012}
+  holder_LU11: {branch: LU11, pose: {xyz: [-0.40, 0.00, 0.03]}, seat_depth: 0.012}
+  holder_LU10: {branch: LU10, pose: {xyz: [-0.40, -0.15, 0.03]}, seat_depth: 0.012}
+
+# The routing arm (left) carries the gripper with the sensorized finger, the
+# other arm (right) the taping gun (§3.2); both are UR5e on the board's long
+# sides, facing each other. Home: tool pointing down above the board.
+arms:
+  left:  {base: {xyz: [-0.25, -0.45, 0.0], rpy: [0, 0, -90]}, home: [0, -90, 90, -90, -90, 0], tool: gripper}
+  right: {base: {xyz: [0.10, 0.45, 0.0], rpy: [0, 0, 90]}, home: [0, -90, 90, -90, -90, 0], tool: taping_gun}
+
+wire: {radius: 0.0012, segment_length: 0.04, bend_stiffness: 0.001, damping: 0.0002, mass_per_length: 0.024, friction: 0.5}
 
 clips:
   clip1: {pose: {xyz: [-0.25, 0.15, 0.02], rpy: [0, 0, 0]}}

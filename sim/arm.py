@@ -1,0 +1,218 @@
+"""A simulated UR5e: Cartesian commands planned with DLS IK, tracked by stiff joint servos, and its wrist F/T sensor.
+
+``move_to`` and ``move_linear`` plan a straight TCP line on the arm's
+kinematics-only model (:class:`~tactree.sim.ik.ArmIK`) when they are sent;
+an unreachable sample fails the command at once with the reason. The line is
+timed with a trapezoidal speed profile whose speed is lowered until no joint
+exceeds its speed limit, and the joint setpoints are interpolated every
+physics step. ``move_to`` succeeds once the TCP has settled within 1 mm of
+the target (or fails if it is held back by contact); ``move_linear`` is a
+guarded move and succeeds when its setpoint has travelled the whole way.
+
+The F/T sensor reads the wrench the tool receives from the world: the
+MuJoCo force/torque sensor at the flange minus the tool's own weight, tared
+once at start-up as a real sensor is zeroed (so a grasped part's weight
+shows), plus the sampled bias and noise.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from tactree.backend import Command, CommandStatus, Pose, Wrench
+from tactree.sim.ik import ArmIK, LinePlan, Unreachable
+from tactree.sim.scene import ArmParts
+from tactree.sim.spatial import TOOL_DOWN, matrix_rpy, rpy_matrix
+
+__all__ = ["SimArm", "CARTESIAN_ACCEL"]
+
+CARTESIAN_ACCEL = 0.8
+"""TCP acceleration of the speed profile [m/s²]."""
+SETTLE_TOLERANCE = 1e-3
+"""TCP distance to the target at which a ``move_to`` is done [m]."""
+SETTLE_TIME = 0.5
+"""Longest wait for the TCP to settle after the setpoint arrived [s]."""
+BLOCKED_DISTANCE = 5e-3
+"""A TCP further than this from its target after settling was held back [m]."""
+
+
+@dataclass
+class _Motion:
+    command: Command
+    plan: LinePlan
+    duration: float
+    speed: float
+    accel: float
+    start: float
+    guarded: bool
+    target: np.ndarray
+    settle_since: float | None = None
+
+
+def _profile(s_total: float, v: float, a: float, t: float) -> float:
+    """Distance along a trapezoidal (or triangular) profile at time ``t``."""
+    t_acc = v / a
+    if 2 * (0.5 * a * t_acc**2) > s_total:  # triangular
+        t_acc = float(np.sqrt(s_total / a))
+        v = a * t_acc
+    d_acc = 0.5 * a * t_acc**2
+    t_flat = (s_total - 2 * d_acc) / v
+    if t <= t_acc:
+        return 0.5 * a * t**2
+    if t <= t_acc + t_flat:
+        return d_acc + v * (t - t_acc)
+    t_dec = min(t - t_acc - t_flat, t_acc)
+    return min(s_total, d_acc + v * t_flat + v * t_dec - 0.5 * a * t_dec**2)
+
+
+def _duration(s_total: float, v: float, a: float) -> float:
+    t_acc = v / a
+    if v * t_acc > s_total:
+        return 2 * float(np.sqrt(s_total / a))
+    return 2 * t_acc + (s_total - v * t_acc) / v
+
+
+class SimArm:
+    """Arm ``parts.name`` of a :class:`~tactree.sim.backend.SimBackend`."""
+
+    def __init__(self, parts: ArmParts, model: mujoco.MjModel, data: mujoco.MjData, issue: Callable[[Command], Command],
+                 now: Callable[[], float], noise: Callable[[str], np.random.Generator], bias: np.ndarray, noise_sigma: float) -> None:
+        self.name = parts.name
+        self.model, self.data = model, data
+        self._issue, self._now, self._noise = issue, now, noise
+        self.ik = ArmIK(parts.base_pos, parts.base_quat, parts.tcp_pos, np.array([1.0, 0, 0, 0]))
+        joints = [model.joint(f"{self.name}/j{k}") for k in range(1, 7)]
+        self._qadr = np.array([j.qposadr[0] for j in joints])
+        self._dofadr = np.array([j.dofadr[0] for j in joints])
+        self._act = np.array([model.actuator(f"{self.name}/j{k}").id for k in range(1, 7)])
+        self._tcp = model.site(f"{self.name}/tcp").id
+        self._ft_site = model.site(f"{self.name}/ft").id
+        self._flange = model.body(f"{self.name}/flange").id
+        self._force_adr = model.sensor(f"{self.name}/ft_force").adr[0]
+        self._torque_adr = model.sensor(f"{self.name}/ft_torque").adr[0]
+        self._bias = np.asarray(bias, dtype=float)
+        self._noise_sigma = noise_sigma
+        self._qd_max = np.asarray(self.ik.kin.qd_max)
+        self._motion: _Motion | None = None
+        self._setpoint = data.qpos[self._qadr].copy()
+        self._tare_mass = 0.0
+        self._tare_com = np.zeros(3)
+
+    # -- set-up ----------------------------------------------------------------
+    def hold(self, q: np.ndarray) -> None:
+        """Put the arm at ``q`` [rad] and hold it there (before the run starts)."""
+        self.data.qpos[self._qadr] = q
+        self._setpoint = np.array(q, dtype=float)
+        self.data.ctrl[self._act] = q
+
+    def tare(self) -> None:
+        """Zero the F/T sensor with the tool as it is now (empty gripper, at rest)."""
+        self._tare_mass = float(self.model.body_subtreemass[self._flange])
+        rot = self.data.site_xmat[self._ft_site].reshape(3, 3)
+        self._tare_com = rot.T @ (self.data.subtree_com[self._flange] - self.data.site_xpos[self._ft_site])
+
+    # -- the Arm protocol --------------------------------------------------------
+    def joints(self) -> np.ndarray:
+        """Measured joint angles [rad]."""
+        return self.data.qpos[self._qadr].copy()
+
+    def pose(self) -> Pose:
+        p = self.data.site_xpos[self._tcp]
+        rot = self.data.site_xmat[self._tcp].reshape(3, 3) @ TOOL_DOWN.T
+        return Pose((float(p[0]), float(p[1]), float(p[2])), matrix_rpy(rot))
+
+    def wrench(self) -> Wrench:
+        rot = self.data.site_xmat[self._ft_site].reshape(3, 3)
+        f_sensor = rot @ self.data.sensordata[self._force_adr:self._force_adr + 3]
+        t_sensor = rot @ self.data.sensordata[self._torque_adr:self._torque_adr + 3]
+        weight = self._tare_mass * self.model.opt.gravity
+        force = -f_sensor - weight + self._bias
+        torque = -t_sensor - np.cross(rot @ self._tare_com, weight)
+        if self._noise_sigma > 0:
+            rng = self._noise(f"ft:{self.name}")
+            force = force + rng.normal(0.0, self._noise_sigma, 3)
+        return Wrench(tuple(float(v) for v in force), tuple(float(v) for v in torque))  # type: ignore[arg-type]
+
+    def move_to(self, target: Pose, speed: float) -> Command:
+        rot = rpy_matrix(target.rpy_world) @ TOOL_DOWN
+        return self._start("move_to", np.asarray(target.p_world, dtype=float), rot, speed, guarded=False)
+
+    def move_linear(self, direction: Sequence[float], speed: float, max_travel: float) -> Command:
+        d = np.asarray(direction, dtype=float)
+        d = d / np.linalg.norm(d)
+        p, rot = self.ik.fk(self._setpoint)
+        return self._start("move_linear", p + d * max_travel, rot, speed, guarded=True)
+
+    def stop(self) -> None:
+        if self._motion is not None:
+            self._motion.command.cancel()
+            self._motion = None
+        self._setpoint = self.data.qpos[self._qadr].copy()
+        self.data.ctrl[self._act] = self._setpoint
+
+    # -- motion ----------------------------------------------------------------
+    def _start(self, kind: str, p_goal: np.ndarray, r_goal: np.ndarray, speed: float, guarded: bool) -> Command:
+        cmd = self._issue(Command(self.name, kind, details={"target": tuple(float(v) for v in p_goal)}))
+        if self._motion is not None:
+            self._motion.command.cancel()
+            self._motion = None
+        if cmd.done:
+            return cmd
+        try:
+            plan = self.ik.plan_line(self._setpoint, p_goal, r_goal)
+        except Unreachable as exc:
+            cmd.status, cmd.reason = CommandStatus.FAILED, f"{self.name} arm: {exc}"
+            return cmd
+        s_total = float(plan.s[-1])
+        speed = max(float(speed), 1e-4)
+        if len(plan.s) > 1 and s_total > 0:
+            dq_ds = np.abs(np.diff(plan.q, axis=0)) / np.diff(plan.s)[:, None]
+            worst = float(np.max(dq_ds / self._qd_max[None, :]))
+            speed = min(speed, 1.0 / worst) if worst > 0 else speed
+        accel = CARTESIAN_ACCEL
+        duration = _duration(s_total, speed, accel) if s_total > 0 else 0.0
+        self._motion = _Motion(cmd, plan, duration, speed, accel, self._now(), guarded, p_goal)
+        return cmd
+
+    def control(self, t: float) -> None:
+        """Set the joint servos' setpoints for physics time ``t`` (called every physics step)."""
+        m = self._motion
+        if m is None or m.command.done:
+            return
+        elapsed = t - m.start
+        s_total = float(m.plan.s[-1])
+        s = _profile(s_total, m.speed, m.accel, min(elapsed, m.duration)) if s_total > 0 else 0.0
+        q = np.array([np.interp(s, m.plan.s, m.plan.q[:, k]) for k in range(6)])
+        self._setpoint = q
+        self.data.ctrl[self._act] = q
+
+    def update(self, t: float) -> None:
+        """Finish or fail the running motion (called once per tick, after the physics steps)."""
+        m = self._motion
+        if m is None:
+            return
+        if m.command.done:
+            self._motion = None
+            return
+        if t - m.start < m.duration - 1e-9:
+            return
+        if m.guarded:
+            m.command.status = CommandStatus.SUCCEEDED
+            self._motion = None
+            return
+        error = float(np.linalg.norm(self.data.site_xpos[self._tcp] - m.target))
+        m.settle_since = t if m.settle_since is None else m.settle_since
+        if error <= SETTLE_TOLERANCE:
+            m.command.status = CommandStatus.SUCCEEDED
+        elif t - m.settle_since >= SETTLE_TIME:
+            if error <= BLOCKED_DISTANCE:
+                m.command.status = CommandStatus.SUCCEEDED
+            else:
+                m.command.status = CommandStatus.FAILED
+                m.command.reason = f"{self.name} arm stopped {error * 1e3:.1f} mm short of its target (held back by contact)"
+        if m.command.done:
+            self._motion = None

@@ -1,0 +1,160 @@
+"""The ``sim`` backend: the harness cell in MuJoCo, the embedded default world of tactree.
+
+:class:`SimBackend` builds the cell (:mod:`tactree.sim.scene`) with one seeded
+draw of its faults, lets the wires settle with the arms at home, tares the
+wrist sensors, and then advances only when the runner calls :meth:`step`:
+each tick runs ``dt / timestep`` physics steps, updating every device's
+setpoints before each one. Skills never step it.
+
+Determinism: the physics is MuJoCo's (deterministic on one machine), the
+fault draw comes from the seed, and sensor noise is drawn from a generator
+keyed by (seed, sensor, physics step), so a seed fixes every stream, and
+reading a sensor more often (a log, a live view) changes nothing else.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from tactree.backend import Command
+from tactree.errors import BackendError
+from tactree.sim.arm import SimArm
+from tactree.sim.cell_description import Cell
+from tactree.sim.devices import DepthCamera, SimGripper, TapingGun
+from tactree.sim.faults import SimFaults, sample_faults
+from tactree.sim.finger_sensors import TaxelArray, TimeOfFlight
+from tactree.sim.scene import CellScene, build_scene
+from tactree.sim.truth import GroundTruth
+
+__all__ = ["SimBackend", "SETTLE_TIME"]
+
+SETTLE_TIME = 1.0
+"""Physics time the wires get to settle before the run's clock starts [s]."""
+
+
+@dataclass
+class _Clock:
+    t: float = 0.0
+
+    def now(self) -> float:
+        return self.t
+
+
+class SimBackend:
+    """The simulated harness cell; see the module docstring."""
+
+    name = "sim"
+
+    def __init__(self, cell: Cell, faults: SimFaults | None = None, seed: int | None = None) -> None:
+        self.cell = cell
+        self.seed = 0 if seed is None else int(seed)
+        self.faults = faults or cell.faults or SimFaults()
+        self.sample = sample_faults(self.faults, cell, np.random.default_rng([self.seed, 0]))
+        self.scene: CellScene = build_scene(cell, self.sample)
+        self.model = self.scene.model
+        self.data = mujoco.MjData(self.model)
+        self.clock = _Clock()
+        self._issued: list[Command] = []
+        self._observers: list[Callable[[SimBackend], None]] = []
+        self._step_count = 0
+        f = self.faults
+        self.arms: dict[str, SimArm] = {
+            name: SimArm(parts, self.model, self.data, self._issue, lambda: self.data.time, self.noise, self.sample.ft_bias.get(name, np.zeros(3)),
+                         f.ft_noise)
+            for name, parts in self.scene.arms.items()
+        }
+        self.grippers: dict[str, SimGripper] = {}
+        self.tools: dict[str, TapingGun] = {}
+        for name, parts in self.scene.arms.items():
+            if parts.gripper is not None:
+                g = parts.gripper
+                taxels = TaxelArray(self.model, self.model.geom(g.pad_geom).id, self.sample.dead_taxels, f.tactile_noise,
+                                    lambda n=name: self.noise(f"tactile:{n}"))
+                tof = TimeOfFlight(self.model, self.model.site(g.tof_site).id, self.model.body(f"{name}/finger_a").id, f.proximity_noise,
+                                   f.proximity_dropout, lambda n=name: self.noise(f"tof:{n}"))
+                self.grippers[name] = SimGripper(name, g, self.model, self.data, self._issue, taxels, tof)
+            if parts.gun is not None:
+                self.tools["taping_gun"] = TapingGun("taping_gun", parts.gun, self.scene, self.data, self._issue)
+        self.cameras = {"board": DepthCamera("board", cell, self.model, self.data, self.noise, f.camera_noise)}
+        self.human = None
+        self.truth = GroundTruth(self.scene, self.data)
+        self._settle()
+
+    # -- set-up ----------------------------------------------------------------
+    def _settle(self) -> None:
+        for name, arm in self.arms.items():
+            arm.hold(self.scene.arms[name].home)
+        for gripper in self.grippers.values():
+            gripper.control(0.0)
+        mujoco.mj_forward(self.model, self.data)
+        for _ in range(int(round(SETTLE_TIME / self.model.opt.timestep))):
+            mujoco.mj_step(self.model, self.data)
+        for arm in self.arms.values():
+            arm.tare()
+        self._t0 = self.data.time
+
+    def noise(self, stream: str) -> np.random.Generator:
+        """A generator for sensor ``stream`` at the current physics step (same seed, stream and step → same draws)."""
+        key = int.from_bytes(stream.encode()[:16].ljust(16, b"\0"), "little")
+        return np.random.default_rng([self.seed, key, self._step_count])
+
+    def _issue(self, cmd: Command) -> Command:
+        self._issued.append(cmd)
+        return cmd
+
+    # -- the Backend protocol ------------------------------------------------------
+    def step(self, dt: float) -> None:
+        n = max(1, int(round(dt / self.model.opt.timestep)))
+        h = self.model.opt.timestep
+        for _ in range(n):
+            t = self.data.time
+            for arm in self.arms.values():
+                arm.control(t)
+            for gripper in self.grippers.values():
+                gripper.control(h)
+            mujoco.mj_step(self.model, self.data)
+            self._step_count += 1
+        t = self.data.time
+        for device in (*self.arms.values(), *self.grippers.values(), *self.tools.values()):
+            device.update(t)
+        self.clock.t += dt
+        for observer in list(self._observers):
+            observer(self)
+
+    def add_step_observer(self, observer: Callable[[SimBackend], None]) -> None:
+        """Call ``observer(backend)`` after every tick (video recorders, the interactive viewer)."""
+        self._observers.append(observer)
+
+    def active_commands(self) -> list[Command]:
+        self._issued = [c for c in self._issued if not c.done]
+        return list(self._issued)
+
+    def stop_all(self) -> None:
+        for device in (*self.arms.values(), *self.grippers.values(), *self.tools.values()):
+            device.stop()
+        for cmd in self._issued:
+            cmd.cancel()
+
+    def close(self) -> None:
+        self.stop_all()
+        for cam in self.cameras.values():
+            cam.close()
+        for observer in self._observers:
+            closer = getattr(observer, "close", None)
+            if closer is not None:
+                closer()
+        self._observers = []
+
+
+def record_video(backend: SimBackend, path: Path, camera: str = "overview", fps: int = 20) -> None:
+    """Record the run to ``path`` (MP4) from ``camera`` as the backend steps."""
+    from tactree.sim.video import VideoRecorder
+
+    if camera not in ("overview", "follow", "depth"):
+        raise BackendError(f"unknown video camera `{camera}`; choose overview, follow or depth")
+    backend.add_step_observer(VideoRecorder(backend.model, path, camera, fps))

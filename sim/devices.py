@@ -1,0 +1,252 @@
+"""The simulated gripper, taping gun and depth camera of the harness cell.
+
+* :class:`SimGripper`: both fingers are force-limited position servos; a
+  ``move`` ramps their setpoints at the commanded speed with the commanded
+  squeeze limit and is done when the fingers arrive or stall on what they
+  hold. Its taxels and ToF sensor are :mod:`tactree.sim.finger_sensors`.
+* :class:`TapingGun` (§3.3.6): a trigger at a clip checks that wires are in
+  the gun's mouth, turns the C-shaped rotor twice (1.5 s), then binds those
+  wire segments where they are (welds); a trigger with nothing in the mouth
+  or far from the named clip fails with the reason.
+* :class:`DepthCamera`: metric depth rendered with MuJoCo (EGL), back-
+  projected to a world-frame point cloud, with optional depth noise.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import mujoco
+import numpy as np
+
+from tactree.backend import Command, CommandStatus
+from tactree.sim.cell_description import Cell
+from tactree.sim.end_effectors import FINGER_STROKE, GripperParts, GunParts
+from tactree.sim.finger_sensors import TaxelArray, TimeOfFlight
+from tactree.sim.scene import CellScene
+
+__all__ = ["SimGripper", "TapingGun", "DepthCamera"]
+
+STALL_SPEED = 2e-3
+"""Finger speed under which a closing finger counts as stalled on an object [m/s]."""
+STALL_TIME = 0.1
+"""How long the fingers must stall before a ``move`` is done [s]."""
+
+
+class SimGripper:
+    """The routing arm's gripper with the sensorized finger."""
+
+    def __init__(self, name: str, parts: GripperParts, model: mujoco.MjModel, data: mujoco.MjData, issue: Callable[[Command], Command],
+                 taxels: TaxelArray, tof: TimeOfFlight) -> None:
+        self.name = name
+        self.model, self.data, self._issue = model, data, issue
+        self._qadr = np.array([model.joint(j).qposadr[0] for j in parts.joints])
+        self._dofadr = np.array([model.joint(j).dofadr[0] for j in parts.joints])
+        self._act = np.array([model.actuator(a).id for a in parts.actuators])
+        self.taxels, self.tof = taxels, tof
+        self._setpoint = float(data.qpos[self._qadr[0]])
+        self._target = self._setpoint
+        self._speed = 0.05
+        self._command: Command | None = None
+        self._stalled_since: float | None = None
+
+    def width(self) -> float:
+        return float(self.data.qpos[self._qadr].sum())
+
+    def move(self, width: float, speed: float, max_force: float) -> Command:
+        if self._command is not None:
+            self._command.cancel()
+        cmd = self._issue(Command(self.name, "move", details={"width": width, "max_force": max_force}))
+        self._command = None if cmd.done else cmd
+        self._target = float(np.clip(width / 2, 0.0, FINGER_STROKE))
+        self._speed = max(float(speed), 1e-4) / 2
+        self._stalled_since = None
+        self.model.actuator_forcerange[self._act] = [-max_force, max_force]
+        return cmd
+
+    def tactile(self) -> np.ndarray:
+        return self.taxels.read(self.data)
+
+    def proximity(self) -> float | None:
+        return self.tof.read(self.data)
+
+    def stop(self) -> None:
+        if self._command is not None:
+            self._command.cancel()
+            self._command = None
+        self._target = self._setpoint
+
+    def control(self, dt: float) -> None:
+        step = self._speed * dt
+        self._setpoint += float(np.clip(self._target - self._setpoint, -step, step))
+        self.data.ctrl[self._act] = self._setpoint
+
+    def update(self, t: float) -> None:
+        cmd = self._command
+        if cmd is None or cmd.done:
+            self._command = None
+            return
+        if abs(self._setpoint - self._target) > 1e-9:
+            return
+        q = self.data.qpos[self._qadr]
+        if np.all(np.abs(q - self._target) < 5e-4):
+            cmd.status = CommandStatus.SUCCEEDED
+        elif np.all(np.abs(self.data.qvel[self._dofadr]) < STALL_SPEED):
+            self._stalled_since = t if self._stalled_since is None else self._stalled_since
+            if t - self._stalled_since >= STALL_TIME:
+                cmd.status = CommandStatus.SUCCEEDED
+                cmd.details["stalled_at"] = self.width()
+        else:
+            self._stalled_since = None
+        if cmd.done:
+            self._command = None
+
+
+class TapingGun:
+    """The taping gun on the second arm."""
+
+    CYCLE_TIME = 1.5
+    """One taping cycle: the C-shaped holder turns twice to apply and cut the tape [s]."""
+    MOUTH_RADIUS = 0.02
+    """Wire points closer than this to the mouth's axis are in the mouth [m]."""
+    MOUTH_HALF_WIDTH = 0.015
+    """Half the mouth's extent along its axis [m]."""
+    MAX_DISTANCE = 0.04
+    """A trigger further than this from the named frame is refused [m]."""
+
+    def __init__(self, name: str, parts: GunParts, scene: CellScene, data: mujoco.MjData, issue: Callable[[Command], Command]) -> None:
+        self.name = name
+        self.model, self.data, self.scene, self._issue = scene.model, data, scene, issue
+        self._mouth = scene.model.site(parts.mouth_site).id
+        self._rotor = scene.model.actuator(parts.rotor_actuator).id
+        self._segments = [(scene.model.body(b).id, w.segment_length, b) for w in scene.wires for b in w.bodies]
+        self._command: Command | None = None
+        self._end = 0.0
+        self._binding: list[str] = []
+        self.bound: dict[str, list[str]] = {}
+        """Frame name → wire segment bodies taped there."""
+
+    def _frame(self, at: str) -> np.ndarray | None:
+        cell = self.scene.cell
+        if at in cell.clips:
+            return np.asarray(cell.clips[at].pose.xyz, dtype=float)
+        if at in cell.holders:
+            return np.asarray(cell.holders[at].pose.xyz, dtype=float)
+        return None
+
+    def segments_in_mouth(self) -> list[str]:
+        """Wire segment bodies whose centre is inside the gun's mouth now."""
+        centre = self.data.site_xpos[self._mouth]
+        axis = self.data.site_xmat[self._mouth].reshape(3, 3)[:, 0]
+        found = []
+        for body, length, name in self._segments:
+            mid = self.data.xpos[body] + self.data.xmat[body].reshape(3, 3)[:, 0] * (length / 2)
+            rel = mid - centre
+            along = float(rel @ axis)
+            if abs(along) <= self.MOUTH_HALF_WIDTH and np.linalg.norm(rel - along * axis) <= self.MOUTH_RADIUS:
+                found.append(name)
+        return found
+
+    def trigger(self, at: str) -> Command:
+        cmd = self._issue(Command(self.name, "trigger", details={"at": at}))
+        if cmd.done:
+            return cmd
+        frame = self._frame(at)
+        if frame is None:
+            cmd.status, cmd.reason = CommandStatus.FAILED, f"unknown frame `{at}` in cell `{self.scene.cell.name}`"
+            return cmd
+        distance = float(np.linalg.norm(self.data.site_xpos[self._mouth] - frame))
+        if distance > self.MAX_DISTANCE:
+            cmd.status, cmd.reason = CommandStatus.FAILED, f"taping gun is {distance * 1e3:.0f} mm from {at} (at most {self.MAX_DISTANCE * 1e3:.0f} mm)"
+            return cmd
+        inside = self.segments_in_mouth()
+        if not inside:
+            cmd.status, cmd.reason = CommandStatus.FAILED, f"nothing to bind at {at}: no wire in the gun's mouth"
+            return cmd
+        self._command, self._binding = cmd, inside
+        self._end = self.data.time + self.CYCLE_TIME
+        self.data.ctrl[self._rotor] = float(self.data.qpos[self.model.jnt_qposadr[self.model.actuator_trnid[self._rotor, 0]]]) + 4 * np.pi
+        return cmd
+
+    def update(self, t: float) -> None:
+        cmd = self._command
+        if cmd is None or cmd.done:
+            self._command = None
+            return
+        if self.data.time + 1e-9 < self._end:
+            return
+        for body in self._binding:
+            _weld_here(self.model, self.data, self.scene.tape_welds[body], body)
+        self.bound.setdefault(str(cmd.details["at"]), []).extend(self._binding)
+        cmd.status = CommandStatus.SUCCEEDED
+        cmd.details["bound"] = len(self._binding)
+        self._command = None
+
+    def stop(self) -> None:
+        if self._command is not None:
+            self._command.cancel()
+            self._command = None
+        joint = self.model.actuator_trnid[self._rotor, 0]
+        self.data.ctrl[self._rotor] = float(self.data.qpos[self.model.jnt_qposadr[joint]])
+
+
+def _weld_here(model: mujoco.MjModel, data: mujoco.MjData, eq_name: str, body_name: str) -> None:
+    """Activate the weld ``eq_name`` holding ``body_name`` at its current pose in the world."""
+    eq = model.equality(eq_name).id
+    body = model.body(body_name).id
+    pos, quat = data.xpos[body], data.xquat[body]
+    # relpose is body2's (the world's) pose in body1's frame: the inverse of the body's pose.
+    inv_quat = np.zeros(4)
+    mujoco.mju_negQuat(inv_quat, quat)
+    inv_pos = np.zeros(3)
+    mujoco.mju_rotVecQuat(inv_pos, -pos, inv_quat)
+    model.eq_data[eq, 0:3] = 0.0
+    model.eq_data[eq, 3:6] = inv_pos
+    model.eq_data[eq, 6:10] = inv_quat
+    model.eq_data[eq, 10] = 1.0
+    data.eq_active[eq] = 1
+
+
+class DepthCamera:
+    """The depth camera over the board: a point cloud in the world frame [m]."""
+
+    def __init__(self, name: str, cell: Cell, model: mujoco.MjModel, data: mujoco.MjData, noise: Callable[[str], np.random.Generator],
+                 noise_sigma: float) -> None:
+        self.name = name
+        self.model, self.data = model, data
+        self._spec = cell.camera
+        self._cam = model.camera("depth").id
+        self._noise, self._sigma = noise, noise_sigma
+        self._renderer: mujoco.Renderer | None = None
+        self._cache: tuple[float, np.ndarray] | None = None
+        h, w = self._spec.height, self._spec.width
+        f = 0.5 * h / np.tan(0.5 * self._spec.fovy)
+        u, v = np.meshgrid(np.arange(w) + 0.5, np.arange(h) + 0.5)
+        self._rays = np.stack([(u - w / 2) / f, -(v - h / 2) / f, -np.ones_like(u)], axis=-1)
+
+    def depth(self) -> np.ndarray:
+        """Metric depth along the optical axis [m], shape (height, width)."""
+        if self._renderer is None:
+            self._renderer = mujoco.Renderer(self.model, self._spec.height, self._spec.width)
+            self._renderer.enable_depth_rendering()
+        self._renderer.update_scene(self.data, camera=self._cam)
+        depth = self._renderer.render().astype(float)
+        if self._sigma > 0:
+            depth = depth + self._noise(f"camera:{self.name}").normal(0.0, self._sigma, depth.shape)
+        return depth
+
+    def point_cloud(self) -> np.ndarray:
+        if self._cache is not None and self._cache[0] == self.data.time:
+            return self._cache[1].copy()
+        depth = self.depth()
+        valid = (depth > 0) & (depth < self._spec.max_range)
+        local = self._rays[valid] * depth[valid][:, None]
+        rot = self.data.cam_xmat[self._cam].reshape(3, 3)
+        cloud = local @ rot.T + self.data.cam_xpos[self._cam]
+        self._cache = (float(self.data.time), cloud)
+        return cloud.copy()
+
+    def close(self) -> None:
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None

@@ -1,0 +1,124 @@
+"""The two end effectors of the harness cell, built onto an arm's flange.
+
+* The routing arm's parallel gripper with the sensorized finger of §3.3.2: a
+  compliant pad over a 6×2 taxel array (3.55 mm pitch, ≈ 22.6 × 8.4 mm²) and
+  a time-of-flight sensor between two "fingernail" teeth at the fingertip,
+  looking across the gap at the other finger; the second finger is passive.
+  Both fingers are force-limited position servos (the squeeze is set per
+  command).
+* The taping gun of §3.3.6 on the other arm: a housing and a C-shaped rotor
+  around a mouth that the wire bundle enters.
+
+Frames: the flange's z points out of the tool; the tool-centre site ``tcp``
+lies on that axis (between the finger pads, or in the gun's mouth), with its
+y axis along the fingers' closing direction.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from tactree.sim.ur5e import ENV_COLLISION, WIRE_COLLISION
+
+__all__ = ["GripperParts", "GunParts", "add_gripper", "add_taping_gun", "PAD_HALF", "FINGER_STROKE"]
+
+PAD_HALF = np.array([0.0042, 0.0015, 0.0113])
+"""Half sizes of the tactile pad [m]: 8.4 mm across, 3 mm thick, 22.6 mm along the finger (§3.3.2)."""
+FINGER_STROKE = 0.0425
+"""Travel of each finger [m]: the gripper opens to 85 mm."""
+PAD_FRICTION = 0.7
+"""Pad friction: with 20 N squeeze on each side a held part slips at 2·0.7·20 = 28 N, the pull-test slip of Fig. 3.4."""
+FINGER_KP = 5000.0
+"""Finger servo stiffness [N/m]: 4 mm of squeeze error reaches the usual 20 N force limit."""
+
+_PALM_LENGTH = 0.06
+_FINGER_LENGTH = 0.062
+_PAD_CENTRE = 0.048
+"""The pad ends 2.7 mm short of the fingertip, where the fingernail teeth are."""
+_GRIP = ENV_COLLISION
+_GRIP_AFFINITY = ENV_COLLISION | WIRE_COLLISION
+
+
+@dataclass(frozen=True)
+class GripperParts:
+    """Names in the built model and the TCP in the flange frame."""
+
+    joints: tuple[str, str]
+    actuators: tuple[str, str]
+    pad_geom: str
+    finger_geoms: tuple[str, ...]
+    tof_site: str
+    tcp_pos: np.ndarray
+
+
+@dataclass(frozen=True)
+class GunParts:
+    rotor_actuator: str
+    mouth_site: str
+    tcp_pos: np.ndarray
+
+
+def add_gripper(spec: mujoco.MjSpec, flange: mujoco.MjsBody, prefix: str, friction_scale: float = 1.0) -> GripperParts:
+    """The parallel gripper with the sensorized finger on ``+y`` and the passive finger on ``−y``."""
+    palm = flange.add_body(name=f"{prefix}/palm", pos=[0, 0, 0])
+    palm.add_geom(name=f"{prefix}/palm_geom", type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.03, 0.05, _PALM_LENGTH / 2], pos=[0, 0, _PALM_LENGTH / 2],
+                  mass=0.6, contype=_GRIP, conaffinity=_GRIP_AFFINITY, rgba=[0.2, 0.2, 0.22, 1])
+    joints, actuators, geoms = [], [], []
+    pad_geom = tof_site = ""
+    for side, sign in (("finger_a", 1.0), ("finger_b", -1.0)):
+        finger = palm.add_body(name=f"{prefix}/{side}", pos=[0, 0, _PALM_LENGTH])
+        joint = finger.add_joint(name=f"{prefix}/{side}", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[0, sign, 0], range=[0, FINGER_STROKE],
+                                 damping=5.0, armature=0.01)
+        joint.limited = mujoco.mjtLimited.mjLIMITED_TRUE
+        # The finger's inner face is the plane y = 0 of its body: the gripper width is the sum of both joints.
+        finger.add_geom(name=f"{prefix}/{side}_bone", type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.006, 0.004, _FINGER_LENGTH / 2],
+                        pos=[0, sign * (2 * PAD_HALF[1] + 0.004), _FINGER_LENGTH / 2], mass=0.05, contype=_GRIP,
+                        conaffinity=_GRIP_AFFINITY, rgba=[0.25, 0.25, 0.3, 1])
+        pad = finger.add_geom(name=f"{prefix}/{side}_pad", type=mujoco.mjtGeom.mjGEOM_BOX, size=PAD_HALF,
+                              pos=[0, sign * PAD_HALF[1], _PAD_CENTRE], mass=0.005, contype=_GRIP, conaffinity=_GRIP_AFFINITY,
+                              friction=[PAD_FRICTION * friction_scale, 0.01, 0.0005], priority=2, condim=4,
+                              solref=[0.004, 1.0], solimp=[0.95, 0.99, 0.001, 0.5, 2], rgba=[0.9, 0.9, 0.85, 1])
+        for k, x in enumerate((-0.003, 0.003)):  # the fingernail teeth at the tip, 0.3 mm behind the pad's surface
+            finger.add_geom(name=f"{prefix}/{side}_nail{k}", type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.001, 0.002, 0.00135],
+                            pos=[x, sign * 0.0023, _FINGER_LENGTH - 0.00135], mass=0.001, contype=_GRIP, conaffinity=_GRIP_AFFINITY,
+                            friction=[0.3, 0.005, 0.0001], rgba=[0.3, 0.3, 0.35, 1])
+        geoms += [f"{prefix}/{side}_bone", f"{prefix}/{side}_pad", f"{prefix}/{side}_nail0", f"{prefix}/{side}_nail1"]
+        act = spec.add_actuator(name=f"{prefix}/{side}", target=f"{prefix}/{side}", trntype=mujoco.mjtTrn.mjTRN_JOINT)
+        act.set_to_position(kp=FINGER_KP, kv=40.0)
+        act.forcerange = [-20.0, 20.0]
+        act.forcelimited = mujoco.mjtLimited.mjLIMITED_TRUE
+        act.ctrlrange = [0, FINGER_STROKE]
+        act.ctrllimited = mujoco.mjtLimited.mjLIMITED_TRUE
+        joints.append(joint.name)
+        actuators.append(act.name)
+        if sign > 0:
+            pad_geom = pad.name
+            # The VL6180X sits between the teeth and looks across the gap (its x axis) at the other finger.
+            site = finger.add_site(name=f"{prefix}/tof", pos=[0, 0.0003, _FINGER_LENGTH - 0.0014], quat=[np.cos(-np.pi / 4), 0, 0, np.sin(-np.pi / 4)])
+            tof_site = site.name
+    tcp = np.array([0.0, 0.0, _PALM_LENGTH + _PAD_CENTRE])
+    flange.add_site(name=f"{prefix}/tcp", pos=tcp)
+    return GripperParts((joints[0], joints[1]), (actuators[0], actuators[1]), pad_geom, tuple(geoms), tof_site, tcp)
+
+
+def add_taping_gun(spec: mujoco.MjSpec, flange: mujoco.MjsBody, prefix: str) -> GunParts:
+    """The taping gun: a 0.45 kg housing and a C-shaped rotor turning about the mouth's axis (tool x)."""
+    gun = flange.add_body(name=f"{prefix}/gun", pos=[0, 0, 0])
+    gun.add_geom(name=f"{prefix}/gun_housing", type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.025, 0.035, 0.05], pos=[0, 0, 0.05], mass=0.35,
+                 contype=_GRIP, conaffinity=ENV_COLLISION, rgba=[0.15, 0.35, 0.6, 1])
+    mouth_z = 0.13
+    for k, y in enumerate((-0.022, 0.022)):  # the two cheeks of the C around the mouth (no contact: wires slide in)
+        gun.add_geom(name=f"{prefix}/gun_cheek{k}", type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.012, 0.004, 0.03], pos=[0, y, mouth_z - 0.005],
+                     mass=0.03, contype=0, conaffinity=0, rgba=[0.15, 0.35, 0.6, 1])
+    rotor = gun.add_body(name=f"{prefix}/rotor", pos=[0, 0, mouth_z])
+    rotor.add_joint(name=f"{prefix}/rotor", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[1, 0, 0], damping=0.01, armature=0.001)
+    rotor.add_geom(name=f"{prefix}/rotor_ring", type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[0.018, 0.003, 0], quat=[np.cos(np.pi / 4), 0, np.sin(np.pi / 4), 0],
+                   mass=0.02, contype=0, conaffinity=0, rgba=[0.9, 0.9, 0.9, 0.6])
+    act = spec.add_actuator(name=f"{prefix}/rotor", target=f"{prefix}/rotor", trntype=mujoco.mjtTrn.mjTRN_JOINT)
+    act.set_to_position(kp=2.0, kv=0.05)
+    tcp = np.array([0.0, 0.0, mouth_z])
+    site = flange.add_site(name=f"{prefix}/tcp", pos=tcp)
+    return GunParts(act.name, site.name, tcp)

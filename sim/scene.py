@@ -1,0 +1,204 @@
+"""Build the MuJoCo model of a harness cell from its cell description (MjSpec, procedurally).
+
+Everything comes from the cell file: the jig board, the snap-fit holders and
+routing clips at their poses (moved by the sampled pose errors of
+:mod:`tactree.sim.faults`), the branch warehouse with each branch's connector
+hung on a shelf and its wires hanging below, the two UR5e arms with the
+gripper or the taping gun, the wrist F/T sensors and the depth camera over
+the board.
+
+Fidelity presets (``sim.fidelity`` in the cell):
+
+* ``fast`` (default): wire segments of ``wire.segment_length`` and no
+  wire–wire contacts, so wires pass through each other;
+* ``high``: segments a third as long and wire–wire contacts on.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import mujoco
+import numpy as np
+
+from tactree.sim.cell_description import Cell, ConnectorType
+from tactree.sim.end_effectors import GripperParts, GunParts, add_gripper, add_taping_gun
+from tactree.sim.faults import FaultSample
+from tactree.sim.fixtures import ClipGeometry, HolderGeometry, add_clip, add_holder
+from tactree.sim.spatial import quat_from_rpy, rot_z
+from tactree.sim.ur5e import ENV_COLLISION, WIRE_COLLISION, add_ur5e
+from tactree.sim.wires import WireChain, add_wire
+
+__all__ = ["ArmParts", "CellScene", "build_scene", "PLATE_HEIGHT", "LATCH_LIP", "connector_exit_heights"]
+
+PLATE_HEIGHT = 0.0035
+"""Height of the latch plate at the bottom of every connector housing, the part the holder's tabs hook over [m]."""
+LATCH_LIP = 0.003
+"""How far the latch plate sticks out on either side of the housing (the tabs' 3 mm bend, §3.3.4) [m]."""
+_BOARD_THICKNESS = 0.02
+_ENV = {"contype": ENV_COLLISION, "conaffinity": ENV_COLLISION | WIRE_COLLISION | 2}
+_SHELF_HEIGHT = 0.02
+
+
+@dataclass(frozen=True)
+class ArmParts:
+    name: str
+    base_pos: np.ndarray
+    base_quat: np.ndarray
+    home: np.ndarray
+    tool: str
+    gripper: GripperParts | None
+    gun: GunParts | None
+    tcp_pos: np.ndarray
+
+
+@dataclass
+class CellScene:
+    """A compiled cell: the model and the names the backend looks things up by."""
+
+    cell: Cell
+    spec: mujoco.MjSpec
+    model: mujoco.MjModel
+    arms: dict[str, ArmParts]
+    wires: list[WireChain]
+    connectors: dict[str, str]
+    """Branch → connector body name."""
+    holder_frames: dict[str, tuple[np.ndarray, np.ndarray]] = field(default_factory=dict)
+    """Holder name → true (after pose error) position and rotation of the locked connector centre."""
+    clip_frames: dict[str, tuple[np.ndarray, np.ndarray]] = field(default_factory=dict)
+    """Clip name → true position and rotation of the clip's channel frame."""
+    clip_geometry: ClipGeometry = field(default_factory=ClipGeometry)
+    tape_welds: dict[str, str] = field(default_factory=dict)
+    """Wire segment body → the (inactive) weld that tapes it in place."""
+
+
+def connector_exit_heights(conn: ConnectorType, wires: int) -> np.ndarray:
+    """Heights of the wire exits above the housing centre: −l/2 + e + p·k (the counting of Eq. 3.5)."""
+    return -0.5 * conn.length + conn.first_wire_offset + conn.pitch * np.arange(wires)
+
+
+def _placed(xyz: list[float], rpy: list[float], offset: tuple[np.ndarray, float]) -> tuple[np.ndarray, np.ndarray]:
+    """A pose moved by a sampled board-plane offset and yaw error: (position, rotation matrix)."""
+    from tactree.sim.spatial import rpy_matrix
+
+    delta, yaw = offset
+    return np.asarray(xyz, dtype=float) + delta, rot_z(yaw) @ rpy_matrix(rpy)
+
+
+def _add_connector(spec_body: mujoco.MjsBody, name: str, pos: np.ndarray, quat: np.ndarray, conn: ConnectorType) -> mujoco.MjsBody:
+    body = spec_body.add_body(name=name, pos=pos, quat=quat)
+    body.add_freejoint(name=f"{name}/free")
+    housing_h = conn.length - PLATE_HEIGHT
+    solid = {"contype": ENV_COLLISION, "conaffinity": ENV_COLLISION | WIRE_COLLISION | 2, "friction": [0.5, 0.005, 0.0001],
+             "solref": [0.004, 1.0], "solimp": [0.95, 0.99, 0.0005, 0.5, 2]}
+    body.add_geom(name=f"{name}/housing", type=mujoco.mjtGeom.mjGEOM_BOX, size=[conn.depth / 2, conn.width / 2, housing_h / 2],
+                  pos=[0, 0, PLATE_HEIGHT / 2], mass=conn.mass * 0.8, rgba=[0.1, 0.1, 0.1, 1], **solid)
+    body.add_geom(name=f"{name}/plate", type=mujoco.mjtGeom.mjGEOM_BOX, size=[conn.depth / 2, conn.width / 2 + LATCH_LIP, PLATE_HEIGHT / 2],
+                  pos=[0, 0, -conn.length / 2 + PLATE_HEIGHT / 2], mass=conn.mass * 0.2, rgba=[0.25, 0.25, 0.25, 1], **solid)
+    return body
+
+
+def build_scene(cell: Cell, sample: FaultSample) -> CellScene:
+    """Compile the MuJoCo model of ``cell`` with the pose and material errors of ``sample``."""
+    if set(cell.arms) != {"left", "right"} or cell.arms["left"].tool != "gripper" or cell.arms["right"].tool != "taping_gun":
+        from tactree.errors import BackendError
+
+        raise BackendError(f"{cell.source}: the sim backend needs `arms:` with `left` (tool: gripper) and `right` (tool: taping_gun)")
+    high = cell.sim.fidelity == "high"
+    spec = mujoco.MjSpec()
+    spec.modelname = cell.name
+    spec.compiler.degree = False
+    spec.option.timestep = cell.sim.timestep
+    spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+    spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
+    spec.option.impratio = 10
+    spec.visual.global_.offwidth = 1280
+    spec.visual.global_.offheight = 960
+    world = spec.worldbody
+    world.add_light(name="sun", pos=[0, -0.5, 2.5], dir=[0, 0.2, -1], diffuse=[0.8, 0.8, 0.8])
+    world.add_geom(name="floor", type=mujoco.mjtGeom.mjGEOM_PLANE, size=[3, 3, 0.1], pos=[0, 0, cell.board.height - 0.75],
+                   rgba=[0.55, 0.55, 0.5, 1], **_ENV)
+    bx, by = (v / 2 for v in cell.board.size)
+    world.add_geom(name="board", type=mujoco.mjtGeom.mjGEOM_BOX, size=[bx, by, _BOARD_THICKNESS / 2],
+                   pos=[0, 0, cell.board.height - _BOARD_THICKNESS / 2], rgba=[0.75, 0.65, 0.45, 1], friction=[0.4, 0.005, 0.0001], **_ENV)
+
+    scene = CellScene(cell, spec, None, {}, [], {})  # type: ignore[arg-type]
+    _add_fixtures(world, cell, sample, scene)
+    _add_branches(spec, world, cell, sample, scene, high)
+    for name, mount in cell.arms.items():
+        pos, rot = np.asarray(mount.base.xyz, dtype=float), mount.base.rpy
+        quat = quat_from_rpy(rot)
+        flange = add_ur5e(spec, world, name, pos, quat)
+        flange.add_site(name=f"{name}/ft")
+        spec.add_sensor(name=f"{name}/ft_force", type=mujoco.mjtSensor.mjSENS_FORCE, objtype=mujoco.mjtObj.mjOBJ_SITE, objname=f"{name}/ft")
+        spec.add_sensor(name=f"{name}/ft_torque", type=mujoco.mjtSensor.mjSENS_TORQUE, objtype=mujoco.mjtObj.mjOBJ_SITE, objname=f"{name}/ft")
+        gripper = gun = None
+        if mount.tool == "gripper":
+            gripper = add_gripper(spec, flange, name, sample.faults.gripper_friction)
+            tcp = gripper.tcp_pos
+        else:
+            gun = add_taping_gun(spec, flange, name)
+            tcp = gun.tcp_pos
+        scene.arms[name] = ArmParts(name, pos, quat, np.asarray(mount.home, dtype=float), mount.tool, gripper, gun, tcp)
+    _add_cameras(world, cell)
+    for wire in scene.wires:
+        for body in wire.bodies:
+            eq = spec.add_equality(name=f"tape/{body}", type=mujoco.mjtEq.mjEQ_WELD, name1=body, objtype=mujoco.mjtObj.mjOBJ_BODY,
+                                   active=False, solref=[0.01, 1.0])
+            scene.tape_welds[body] = eq.name
+    scene.model = spec.compile()
+    return scene
+
+
+def _add_fixtures(world: mujoco.MjsBody, cell: Cell, sample: FaultSample, scene: CellScene) -> None:
+    for name, holder in cell.holders.items():
+        conn = cell.connector(holder.branch)
+        pos, rot = _placed(holder.pose.xyz, holder.pose.rpy, sample.offset(f"holder:{name}"))
+        scene.holder_frames[name] = (pos, rot)
+        # The holder's own frame sits at the latch plate's centre; its x runs across the plate (the tabs' side).
+        plate_centre = pos + rot @ np.array([0, 0, -conn.length / 2 + PLATE_HEIGHT / 2])
+        geometry = HolderGeometry(housing_half=(conn.width / 2 + LATCH_LIP, conn.depth / 2, PLATE_HEIGHT / 2), seat_depth=0.0015,
+                                  tab_force=holder.tab_force, lead_in=0.001, ramp_angle=36.0, friction=0.08,
+                                  base_depth=float(plate_centre[2] - cell.board.height))
+        from tactree.sim.spatial import quat_from_matrix
+
+        add_holder(world, name, plate_centre, quat_from_matrix(rot @ rot_z(np.pi / 2)), geometry)
+    geometry = ClipGeometry(wire_radius=cell.wire.radius)
+    scene.clip_geometry = geometry
+    for name, clip in cell.clips.items():
+        pos, rot = _placed(clip.pose.xyz, clip.pose.rpy, sample.offset(f"clip:{name}"))
+        scene.clip_frames[name] = (pos, rot)
+        from tactree.sim.spatial import quat_from_matrix
+
+        add_clip(world, name, pos, quat_from_matrix(rot), geometry)
+
+
+def _add_branches(spec: mujoco.MjSpec, world: mujoco.MjsBody, cell: Cell, sample: FaultSample, scene: CellScene, high: bool) -> None:
+    wire_model = cell.wire.model_copy(update={"segment_length": cell.wire.segment_length / 3}) if high else cell.wire
+    for name, branch in cell.branches.items():
+        conn = cell.connector(name)
+        pos, rot = _placed(branch.warehouse.xyz, branch.warehouse.rpy, sample.offset(f"branch:{name}"))
+        from tactree.sim.spatial import quat_from_matrix
+
+        # Two rails under the latch plate's lips; they reach past the wire exit face so the hanging wires cannot tip it.
+        rail_half = np.array([conn.depth / 2 + 0.004, LATCH_LIP / 2, _SHELF_HEIGHT / 2])
+        for side in (-1.0, 1.0):
+            centre = np.array([0.004, side * (conn.width / 2 + LATCH_LIP / 2), -conn.length / 2 - _SHELF_HEIGHT / 2])
+            world.add_geom(name=f"warehouse/{name}_rail{int(side > 0)}", type=mujoco.mjtGeom.mjGEOM_BOX, size=rail_half,
+                           pos=pos + rot @ centre, quat=quat_from_matrix(rot), rgba=[0.4, 0.4, 0.45, 1], friction=[0.8, 0.005, 0.0001],
+                           **_ENV)
+        body = _add_connector(world, f"{name}/connector", pos, quat_from_matrix(rot), conn)
+        scene.connectors[name] = body.name
+        for k, z in enumerate(connector_exit_heights(conn, branch.wires)):
+            scene.wires.append(add_wire(body, f"{name}/wire{k}", name, k, np.array([conn.depth / 2 + cell.wire.radius, 0.0, z]),
+                                        branch.wire_length, wire_model, sample.wire_stiffness.get(name, 1.0),
+                                        sample.wire_friction.get(name, 1.0), self_contact=high))
+
+
+def _add_cameras(world: mujoco.MjsBody, cell: Cell) -> None:
+    cam = cell.camera
+    # MuJoCo cameras look along their −z: a camera with identity orientation looks straight down.
+    world.add_camera(name="depth", pos=cam.xyz, fovy=float(np.degrees(cam.fovy)))
+    world.add_camera(name="overview", pos=[0.0, -1.6, 1.3], xyaxes=[1, 0, 0, 0, 0.63, 0.77], fovy=50)
+    world.add_camera(name="follow", mode=mujoco.mjtCamLight.mjCAMLIGHT_TRACKCOM, targetbody="left/flange", pos=[0.3, -0.6, 0.5],
+                     xyaxes=[1, 0.3, 0, -0.2, 0.6, 0.77], fovy=45)

@@ -1,0 +1,75 @@
+"""Wires as deformable linear objects: chains of capsules joined by elastic ball joints.
+
+A wire of length L is ``n = round(L / segment_length)`` capsule bodies, each
+hinged to the previous one by a ball joint whose stiffness is the wire's
+bending (and torsion) stiffness, the discrete-elastic-rod picture without
+stretching. The chain hangs from the connector's back face at the exit
+height of Eq. 3.5's counting; its rest shape is straight along the exit
+direction, straight down from a connector as it hangs in the warehouse, so
+the elastic joints hold no energy at the start. Chains are ordinary MuJoCo bodies, so the
+fingers, clips, the board and rays of the proximity sensor all see them
+without special cases. (MuJoCo 4's 1D ``flexcomp`` rods were measured slower
+and need the discrete integrator; see docs/benchmarks.md.)
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from tactree.sim.cell_description import WireModel
+from tactree.sim.ur5e import ENV_COLLISION, WIRE_COLLISION
+
+__all__ = ["WireChain", "add_wire", "chain_points", "HANG_DOWN"]
+
+HANG_DOWN = np.array([np.cos(np.pi / 4), 0.0, np.sin(np.pi / 4), 0.0])
+"""Orientation of a wire's first segment in its connector: +x turned down to −z, so a hung branch is at rest."""
+
+WIRE_COLOURS = ((0.85, 0.15, 0.1), (0.1, 0.35, 0.85), (0.95, 0.8, 0.1), (0.1, 0.6, 0.2), (0.55, 0.2, 0.7), (0.95, 0.5, 0.1))
+
+
+@dataclass(frozen=True)
+class WireChain:
+    """Names of one built wire: its segment bodies (root first) and their joints."""
+
+    name: str
+    branch: str
+    index: int
+    bodies: tuple[str, ...]
+    joints: tuple[str, ...]
+    segment_length: float
+    radius: float
+
+
+def add_wire(parent: mujoco.MjsBody, name: str, branch: str, index: int, exit_pos: np.ndarray, length: float, model: WireModel,
+             stiffness_scale: float = 1.0, friction_scale: float = 1.0, self_contact: bool = False) -> WireChain:
+    """Build wire ``name`` as a child chain of ``parent`` starting at ``exit_pos`` (parent frame), hanging down."""
+    n = max(2, int(round(length / model.segment_length)))
+    seg = length / n
+    mass = model.mass_per_length * seg
+    rgba = [*WIRE_COLOURS[index % len(WIRE_COLOURS)], 1.0]
+    affinity = ENV_COLLISION | (WIRE_COLLISION if self_contact else 0)
+    bodies, joints = [], []
+    body, pos, quat = parent, np.asarray(exit_pos, dtype=float), HANG_DOWN
+    for k in range(n):
+        body = body.add_body(name=f"{name}/s{k}", pos=pos, quat=quat)
+        joint = body.add_joint(name=f"{name}/j{k}", type=mujoco.mjtJoint.mjJNT_BALL, stiffness=[model.bend_stiffness * stiffness_scale, 0, 0],
+                               damping=[model.damping, 0, 0], armature=1e-6)
+        body.add_geom(name=f"{name}/g{k}", type=mujoco.mjtGeom.mjGEOM_CAPSULE, fromto=[0, 0, 0, seg, 0, 0], size=[model.radius, 0, 0],
+                      mass=mass, friction=[model.friction * friction_scale, 0.005, 0.0001], contype=WIRE_COLLISION,
+                      conaffinity=affinity, condim=3, rgba=rgba, solref=[0.004, 1.0])
+        bodies.append(body.name)
+        joints.append(joint.name)
+        pos, quat = np.array([seg, 0.0, 0.0]), np.array([1.0, 0.0, 0.0, 0.0])
+    return WireChain(name, branch, index, tuple(bodies), tuple(joints), seg, model.radius)
+
+
+def chain_points(data: mujoco.MjData, body_ids: np.ndarray, segment_length: float, per_segment: int = 1) -> np.ndarray:
+    """Centreline points of a chain, ``per_segment`` per segment plus the free tip, shape (n·per_segment + 1, 3) [m]."""
+    starts = data.xpos[body_ids]
+    axes = data.xmat[body_ids].reshape(-1, 3, 3)[:, :, 0]
+    fractions = np.arange(per_segment) / per_segment * segment_length
+    points = (starts[:, None, :] + fractions[None, :, None] * axes[:, None, :]).reshape(-1, 3)
+    return np.vstack([points, starts[-1] + axes[-1] * segment_length])
