@@ -230,6 +230,8 @@ class DepthCamera:
             self._renderer = mujoco.Renderer(self.model, self._spec.height, self._spec.width)
             self._renderer.enable_depth_rendering()
         self._renderer.update_scene(self.data, camera=self._cam)
+        for flag in (mujoco.mjtRndFlag.mjRND_SHADOW, mujoco.mjtRndFlag.mjRND_REFLECTION):  # no bearing on depth, costly in software GL
+            self._renderer.scene.flags[flag] = 0
         depth = self._renderer.render().astype(float)
         if self._sigma > 0:
             depth = depth + self._noise(f"camera:{self.name}").normal(0.0, self._sigma, depth.shape)

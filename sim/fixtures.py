@@ -31,15 +31,16 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-__all__ = ["FIXTURE_SOLREF", "FIXTURE_SOLIMP", "FIXTURE_MARGIN", "HolderGeometry", "ClipGeometry", "add_holder", "add_clip"]
+__all__ = ["FIXTURE_SOLREF", "FIXTURE_SOLIMP", "TAB_MARGIN", "HolderGeometry", "ClipGeometry", "add_holder", "add_clip"]
 
 FIXTURE_SOLREF = (0.004, 1.0)
 """Contact time constant at its floor (2 time steps), critically damped."""
 FIXTURE_SOLIMP = (0.99, 0.999, 0.0005, 0.5, 2.0)
 """Near-rigid impedance: a 0.6 g segment pressed with a few newtons sinks well under 0.1 mm."""
-FIXTURE_MARGIN = 0.0
-"""Contacts are detected this early (margin) but act only on touch (gap = margin): light parts moving
-millimetres per step are caught before they tunnel through thin tabs."""
+TAB_MARGIN = 0.0005
+"""Contact margin of the sprung tabs (contacts act this far out, so the geometry is drawn this much
+smaller): a hook that already touches the locked part resists a sudden pull from the first step
+instead of being hit, between steps, by a part that jumped a millimetre."""
 
 
 @dataclass(frozen=True)
@@ -54,15 +55,15 @@ class HolderGeometry:
     """Force that deflects one tab by ``tab_travel`` (measured on the printed tabs) [N]."""
     tab_travel: float = 0.003
     """Tab deflection at ``tab_force``; also how far each hook overlaps the housing's top face."""
-    ramp_angle: float = 22.0
+    ramp_angle: float = 25.0
     """Ramp inclination from the insertion axis; with ``friction`` it sets the ~13 N insertion peak."""
     lead_in: float = 0.002
     """Horizontal size of the entry funnel beyond the housing's footprint (lateral error tolerated)."""
     clearance: float = 0.0004
-    """Lateral gap between housing and pocket walls, and vertical gap below the hooks."""
+    """Lateral gap between housing and pocket walls."""
     friction: float = 0.15
     """Sliding friction of the printed holder on the housing (priority over the housing's own)."""
-    tab_damping: float = 30.0
+    tab_damping: float = 15.0
     """Tab slide damping [N s/m]."""
     base_depth: float = 0.03
     """From the origin down to the board surface the holder's base block stands on."""
@@ -75,8 +76,14 @@ class HolderGeometry:
     @property
     def ramp_top(self) -> float:
         """Height of the tab ramps' upper end; the centred housing's bottom edge first touches them below it."""
-        hook = self.housing_half[2] + self.clearance + 0.0003
-        return hook + (self.tab_travel + self.clearance) / math.tan(math.radians(self.ramp_angle))
+        tip, hook = self._tab_tip()
+        return hook + 0.0003 + (self.housing_half[0] + self.clearance - tip) / math.tan(math.radians(self.ramp_angle))
+
+    def _tab_tip(self) -> tuple[float, float]:
+        """Drawn tip of the +x tab (x, underside z): with TAB_MARGIN it overlaps the housing by
+        ``tab_travel`` and presses its top face down by 0.1 mm, so the lock has no play."""
+        hx, _, hz = self.housing_half
+        return hx - self.tab_travel + TAB_MARGIN, hz - 0.0001 + TAB_MARGIN
 
 
 @dataclass(frozen=True)
@@ -94,15 +101,21 @@ class ClipGeometry:
     """From the origin down to the board surface the clip stands on."""
     neck_gap: float = 0.001
     """Opening between the resting tab tip and the opposite wall (< one wire diameter)."""
-    tab_stiffness: float = 900.0
+    tab_stiffness: float = 3000.0
     """Retention tab slide stiffness [N/m]."""
     ramp_angle: float = 30.0
     """Tab ramp (the V's right arm) inclination from the vertical."""
     v_angle: float = 35.0
     """Fixed V arm inclination from the vertical."""
-    underside_angle: float = 35.0
+    underside_angle: float = 25.0
     """Back-angle of the tab underside near its tip: a hard upward pull opens the tab (pull-out force)."""
     friction: float = 0.3
+
+    @property
+    def channel_span(self) -> tuple[float, float]:
+        """(y_min, y_max) of the compartment: a wire squeezed through the neck lands centred on y = 0."""
+        y_min = -self.wire_radius - 0.0001
+        return y_min, y_min + self.channel_width
 
     @property
     def tip_bottom(self) -> float:
@@ -115,7 +128,8 @@ class ClipGeometry:
         r = self.wire_radius
         return (
             (np.abs(p[:, 0]) <= self.channel_length / 2)
-            & (np.abs(p[:, 1]) <= self.channel_width / 2)
+            & (p[:, 1] >= self.channel_span[0])
+            & (p[:, 1] <= self.channel_span[1])
             & (p[:, 2] >= -2 * r)
             & (p[:, 2] <= self.tip_bottom)
         )
@@ -132,13 +146,13 @@ def _prism(spec: mujoco.MjSpec, name: str, profile: Sequence[tuple[float, float]
     return name
 
 
-def _contact(geom: mujoco.MjsGeom, friction: float) -> None:
+def _contact(geom: mujoco.MjsGeom, friction: float, margin: float = 0.0) -> None:
     geom.priority = 1
     geom.condim = 3
     geom.friction = [friction, 0.005, 0.0001]
     geom.solref = list(FIXTURE_SOLREF)
     geom.solimp = list(FIXTURE_SOLIMP)
-    geom.margin = geom.gap = FIXTURE_MARGIN
+    geom.margin = margin
 
 
 def _box(body: mujoco.MjsBody, name: str, lo: Sequence[float], hi: Sequence[float], friction: float) -> None:
@@ -147,9 +161,9 @@ def _box(body: mujoco.MjsBody, name: str, lo: Sequence[float], hi: Sequence[floa
     _contact(geom, friction)
 
 
-def _mesh(body: mujoco.MjsBody, name: str, mesh: str, friction: float, quat: Sequence[float] = (1, 0, 0, 0)) -> None:
-    geom = body.add_geom(name=name, type=mujoco.mjtGeom.mjGEOM_MESH, meshname=mesh, quat=list(quat), mass=0.002)
-    _contact(geom, friction)
+def _mesh(body: mujoco.MjsBody, name: str, mesh: str, friction: float, quat: Sequence[float] = (1, 0, 0, 0), margin: float = 0.0) -> None:
+    geom = body.add_geom(name=name, type=mujoco.mjtGeom.mjGEOM_MESH, meshname=mesh, quat=list(quat), mass=0.0005)
+    _contact(geom, friction, margin)
 
 
 def _scratch() -> tuple[mujoco.MjSpec, mujoco.MjsBody]:
@@ -177,13 +191,13 @@ def add_holder(parent: mujoco.MjsBody, name: str, pos: Sequence[float], quat: Se
     g = geometry
     hx, hy, hz = g.housing_half
     c, lead, d = g.clearance, g.lead_in, g.tab_travel
-    wall_top, hook = -hz + g.seat_depth, hz + c
+    wall_top, (tip, hook) = -hz + g.seat_depth, g._tab_tip()
     if wall_top + lead >= hook:
         raise ValueError(f"{name}: seat_depth + lead_in must stay below the housing top ({g.seat_depth} + {lead} >= {2 * hz + c})")
     child, body = _scratch()
     t, travel = lead + 0.001, 1.3 * d
     ox, oy = hx + c, hy + c
-    px = ox + lead + travel + 0.0005  # the tab posts' inner faces, clear of the fully deflected tabs
+    px = ox + lead + travel + 0.001  # the tab posts' inner faces, clear of the fully deflected tabs
     _box(body, "/base", (-px - 0.002, -oy - t, -g.base_depth), (px + 0.002, oy + t, -hz), g.friction)
     chamfer = [(0.0, wall_top), (lead, wall_top), (lead, wall_top + lead)]
     for axis, (o, other) in enumerate(((ox, oy + t), (oy, ox))):
@@ -195,10 +209,10 @@ def add_holder(parent: mujoco.MjsBody, name: str, pos: Sequence[float], quat: Se
             _box(body, f"/wall_{'xy'[axis]}{side}", lo, hi, g.friction)
             angle = (0.0 if sign > 0 else math.pi) + axis * math.pi / 2
             _mesh(body, f"/chamfer_{'xy'[axis]}{side}", mesh, g.friction, _rot_z(angle))
-    # Tab profile in its x-z plane (tip inwards at hx - d): flat hook underside, ramp, then a flatter lead-in.
+    # Tab profile in its x-z plane: flat hook underside, ramp, then a flatter lead-in.
     ramp_top = g.ramp_top
-    top = ramp_top + lead / math.tan(math.radians(60.0))
-    profile = [(hx - d, hook), (ox + lead, hook), (ox + lead, top), (ox, ramp_top), (hx - d, hook + 0.0003)]
+    top = ramp_top + lead / math.tan(math.radians(g.ramp_angle + 5.0))  # lead-in just flatter than the ramp
+    profile = [(tip, hook), (ox + lead, hook), (ox + lead, top), (ox, ramp_top), (tip, hook + 0.0003)]
     tab_mesh = _prism(child, "/tab", profile, 0.8 * hy)
     for sign, side in ((1, "right"), (-1, "left")):
         tab = body.add_body(name=f"/tab_{side}", quat=_rot_z(0.0 if sign > 0 else math.pi))
@@ -208,11 +222,11 @@ def add_holder(parent: mujoco.MjsBody, name: str, pos: Sequence[float], quat: Se
             axis=[1, 0, 0],
             stiffness=[g.tab_stiffness, 0.0, 0.0],
             damping=[g.tab_damping, 0.0, 0.0],
-            armature=0.005,
+            armature=0.03,
             range=[0.0, travel],
             limited=mujoco.mjtLimited.mjLIMITED_TRUE,
         )
-        _mesh(tab, f"/tab_{side}", tab_mesh, g.friction)
+        _mesh(tab, f"/tab_{side}", tab_mesh, g.friction, margin=TAB_MARGIN)
         lo_x, hi_x = (px, px + 0.002) if sign > 0 else (-px - 0.002, -px)
         _box(body, f"/post_{side}", (lo_x, -0.8 * hy, -hz), (hi_x, 0.8 * hy, top), g.friction)
     _attach(parent, name, pos, quat, body)
@@ -228,25 +242,25 @@ def add_clip(parent: mujoco.MjsBody, name: str, pos: Sequence[float], quat: Sequ
     down squeezes through the neck, deflecting the tab, and is then caught below it.
     """
     g = geometry
-    r, w, f = g.wire_radius, g.channel_width / 2, g.friction
+    r, f, (yl, yr) = g.wire_radius, g.friction, g.channel_span
     roof = -r + g.compartment_height
-    t, e, lx = 0.002, 0.002, g.channel_length / 2
+    t, e, lx = 0.004, 0.002, g.channel_length / 2
     child, body = _scratch()
-    # The clip is drawn in the y-z plane; a 90 degree turn maps the prism helper's x-z profiles onto it.
-    _box(body, "/base", (-lx, -w - t, -g.base_depth), (lx, w + t, -r), f)
+    _box(body, "/base", (-lx, yl - t, -g.base_depth), (lx, yr + t, -r), f)
     neck_top = roof + 2 * r
-    _box(body, "/wall_left", (-lx, -w - t, -r), (lx, -w, neck_top), f)
-    _box(body, "/wall_right", (-lx, w, -r), (lx, w + t, roof - 0.0002), f)
-    v = [(w, neck_top), (w + e, neck_top), (w + e, neck_top + e / math.tan(math.radians(g.v_angle)))]
+    _box(body, "/wall_left", (-lx, yl - t, -r), (lx, yl, neck_top), f)
+    _box(body, "/wall_right", (-lx, yr, -r), (lx, yr + t, roof - 0.0002), f)
+    # Profiles are drawn in the x-z plane of the prism helper and turned by ±90° about z onto y-z.
+    v = [(-yl, neck_top), (-yl + e, neck_top), (-yl + e, neck_top + e / math.tan(math.radians(g.v_angle)))]
     _mesh(body, "/v_left", _prism(child, "/v_left", v, lx), f, _rot_z(-math.pi / 2))
-    tip, rise = -w + g.neck_gap, 1.5 * r * math.tan(math.radians(g.underside_angle))
-    ramp_end = 0.0015
+    tip, rise = yl + g.neck_gap, g.tip_bottom - roof
+    ramp_end = tip + 0.003
     ramp_top = roof + rise + 0.0003 + (ramp_end - tip) / math.tan(math.radians(g.ramp_angle))
     profile = [
         (tip, roof + rise),
         (tip + 1.5 * r, roof),
-        (w + t, roof),
-        (w + t, ramp_top),
+        (yr + t, roof),
+        (yr + t, ramp_top),
         (ramp_end, ramp_top),
         (tip, roof + rise + 0.0003),
     ]

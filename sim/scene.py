@@ -9,9 +9,10 @@ the board.
 
 Fidelity presets (``sim.fidelity`` in the cell):
 
-* ``fast`` (default): wire segments of ``wire.segment_length`` and no
-  wire–wire contacts, so wires pass through each other;
-* ``high``: segments a third as long and wire–wire contacts on.
+* ``fast`` (default): the cell's ``sim.timestep`` (4 ms in the shipped
+  cell), wire segments of ``wire.segment_length`` (40 mm) and no wire–wire
+  contacts, so wires pass through each other;
+* ``high``: a 2 ms step, segments a third as long and wire–wire contacts on.
 """
 
 from __future__ import annotations
@@ -35,6 +36,8 @@ PLATE_HEIGHT = 0.0035
 """Height of the latch plate at the bottom of every connector housing, the part the holder's tabs hook over [m]."""
 LATCH_LIP = 0.003
 """How far the latch plate sticks out on either side of the housing (the tabs' 3 mm bend, §3.3.4) [m]."""
+HIGH_FIDELITY_TIMESTEP = 0.002
+"""Physics step of the ``high`` preset [s]."""
 _BOARD_THICKNESS = 0.02
 _ENV = {"contype": ENV_COLLISION, "conaffinity": ENV_COLLISION | WIRE_COLLISION | 2}
 _SHELF_HEIGHT = 0.02
@@ -108,7 +111,7 @@ def build_scene(cell: Cell, sample: FaultSample) -> CellScene:
     spec = mujoco.MjSpec()
     spec.modelname = cell.name
     spec.compiler.degree = False
-    spec.option.timestep = cell.sim.timestep
+    spec.option.timestep = min(cell.sim.timestep, HIGH_FIDELITY_TIMESTEP) if high else cell.sim.timestep
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
     spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
     spec.option.impratio = 10

@@ -65,12 +65,44 @@ def test_default_cell_lookups():
     cell, _ = load(DEFAULT_CELL)
     lu11 = cell.connector("LU11")
     assert (lu11.poles, lu11.length, lu11.first_wire_offset, lu11.pitch) == (3, 0.022, 0.004, 0.005)
-    assert cell.holder_for("MO6").seat_depth == 0.010
+    assert cell.holder_for("MO6").seat_depth == 0.012
+    assert cell.holder_for("MO6").tab_force == 10.6  # the default: Eq. 3.3
     assert cell.holder_for("LU11").insertion_axis == [0.0, 0.0, -1.0]  # the default axis
     assert cell.clip_pose("clip4").p_world == (0.0, 0.05, 0.02)
     assert cell.clip_pose("clip4").rpy_world == pytest.approx((0.0, 0.0, math.radians(30)))  # bare degrees
     with pytest.raises(KeyError, match="no holder for branch `XX`"):
         cell.holder_for("XX")
+
+
+def test_default_cell_describes_the_simulated_cell():
+    cell, _ = load(DEFAULT_CELL)
+    assert {name: arm.tool for name, arm in cell.arms.items()} == {"left": "gripper", "right": "taping_gun"}
+    assert cell.arms["left"].home == pytest.approx([0.0, -math.pi / 2, math.pi / 2, -math.pi / 2, -math.pi / 2, 0.0])  # bare degrees
+    assert cell.arms["right"].base.rpy[2] == pytest.approx(math.pi / 2)
+    assert (cell.sim.timestep, cell.sim.fidelity) == (0.004, "fast")
+    assert cell.wire.segment_length == 0.04
+    assert cell.connector("MO6").grasp_height == 0.008
+    assert cell.faults is None  # the shipped cell is the nominal one
+
+
+def test_cell_faults_block_is_checked_with_positions(tmp_path):
+    text = DEFAULT_CELL.read_text(encoding="utf-8") + "faults: {clip_pose: {position: 2}, tactile_noise: -1}\n"
+    path = tmp_path / "cell.yaml"
+    path.write_text(text, encoding="utf-8")
+    cell, diags = load(path)
+    assert cell is None
+    (error,) = diags.errors
+    assert error.path == "faults.tactile_noise"
+    assert error.loc.line == text.count("\n")
+
+
+def test_cell_faults_block_is_read_in_si_units(tmp_path):
+    path = tmp_path / "cell.yaml"
+    path.write_text(DEFAULT_CELL.read_text(encoding="utf-8") + "faults: {clip_pose: {position: 2, yaw: 3}, dead_taxels: 2}\n", encoding="utf-8")
+    cell, _ = load(path)
+    assert cell.faults.clip_pose.position == pytest.approx(0.002)  # bare mm
+    assert cell.faults.clip_pose.yaw == pytest.approx(math.radians(3))  # bare degrees
+    assert cell.faults.dead_taxels == 2
 
 
 def test_specs_use_the_default_cell_when_none_is_named():

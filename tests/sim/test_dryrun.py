@@ -273,7 +273,8 @@ def _reach(backend, point) -> None:
 
 def test_tactile_pattern_shifts_with_the_depth_reached_in_a_seat(cell):
     holder = cell.holders["holder_LU11"]
-    entry = np.asarray(holder.pose.xyz) + np.array([0.0, 0.0, holder.seat_depth])  # insertion axis is −z
+    grasp = np.array([0.0, 0.0, cell.connector("LU11").grasp_height])  # the TCP holds the connector this far above its centre
+    entry = np.asarray(holder.pose.xyz) + grasp + np.array([0.0, 0.0, holder.seat_depth])  # insertion axis is −z
     readings = []
     for depth in (0.0, 0.001, 0.002, 0.003):
         backend = world(cell)
@@ -288,7 +289,8 @@ def test_tactile_gain_gives_the_documented_shift(cell):
     """``TACTILE_GAIN`` is documented as the centroid shift per metre of seat depth: 0.2 mm at 4 mm."""
     holder = cell.holders["holder_LU11"]
     backend = world(cell)
-    _reach(backend, np.asarray(holder.pose.xyz) + np.array([0.0, 0.0, holder.seat_depth - 0.004]))
+    grasp = cell.connector("LU11").grasp_height
+    _reach(backend, np.asarray(holder.pose.xyz) + np.array([0.0, 0.0, grasp + holder.seat_depth - 0.004]))
     assert indicator_norm(backend.grippers["left"].tactile()) == pytest.approx(DryrunBackend.TACTILE_GAIN * 0.004, rel=0.1)
 
 

@@ -88,7 +88,7 @@ def test_run_failure_exits_1_and_blames_the_node(write_spec, tmp_path: Path) -> 
         """
     )
     out = tmp_path / "r.json"
-    proc = tactree("run", str(spec), "--json", str(out))
+    proc = tactree("run", str(spec), "--backend", "dryrun", "--json", str(out))
     assert proc.returncode == 1
     failure = json.loads(out.read_text())["failure"]
     assert failure["node"] == "Place LU11"
@@ -100,12 +100,12 @@ def test_run_failure_exits_1_and_blames_the_node(write_spec, tmp_path: Path) -> 
 
 def test_run_of_an_invalid_spec_exits_2(write_spec) -> None:
     spec = write_spec("tactree: 1\ntree:\n  sequence:\n    - skill: nope\n")
-    proc = tactree("run", str(spec))
+    proc = tactree("run", str(spec), "--backend", "dryrun")
     assert proc.returncode == 2
     assert DIAGNOSTIC.search(proc.stderr)
 
 
-@pytest.mark.parametrize("backend, words", [("ros2", "rclpy"), ("sim", "MuJoCo"), ("warp", "unknown backend")])
+@pytest.mark.parametrize("backend, words", [("ros2", "rclpy"), ("warp", "unknown backend")])
 def test_unavailable_backends_are_clear_errors(backend: str, words: str) -> None:
     proc = tactree("run", str(TASK_SPECS / "fig3_14_lu11.yaml"), "--backend", backend)
     assert proc.returncode == 2

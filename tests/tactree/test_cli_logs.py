@@ -86,8 +86,8 @@ def logs(tmp_path_factory) -> dict[str, Any]:
     tmp = tmp_path_factory.mktemp("logs")
     out: dict[str, Any] = {"failing_spec": write(tmp, "failing.yaml", FAILING), "short_spec": write(tmp, "short.yaml", SHORT)}
     out["failed"], out["ok"] = tmp / "sub" / "failed.mcap", tmp / "ok.mcap"
-    out["failed_proc"] = tactree("run", str(out["failing_spec"]), "--log", str(out["failed"]), cwd=tmp)
-    out["ok_proc"] = tactree("run", str(out["short_spec"]), "--log", str(out["ok"]), cwd=tmp)
+    out["failed_proc"] = tactree("run", str(out["failing_spec"]), "--backend", "dryrun", "--log", str(out["failed"]), cwd=tmp)
+    out["ok_proc"] = tactree("run", str(out["short_spec"]), "--backend", "dryrun", "--log", str(out["ok"]), cwd=tmp)
     return out
 
 
@@ -96,7 +96,7 @@ def logs(tmp_path_factory) -> dict[str, Any]:
 
 def test_run_writes_a_log_under_runs_by_default(tmp_path) -> None:
     spec = write(tmp_path, "beep.yaml", SHORT)
-    proc = tactree("run", str(spec), cwd=tmp_path)
+    proc = tactree("run", str(spec), "--backend", "dryrun", cwd=tmp_path)
     assert proc.returncode == 0, proc.stderr
     made = sorted((tmp_path / "runs").glob("beep-*.mcap"))
     assert len(made) == 1
@@ -108,7 +108,7 @@ def test_run_writes_a_log_under_runs_by_default(tmp_path) -> None:
 def test_run_with_no_log_writes_nothing(tmp_path) -> None:
     spec = write(tmp_path, "beep.yaml", SHORT)
     before = sorted(p.name for p in tmp_path.rglob("*"))
-    proc = tactree("run", str(spec), "--no-log", cwd=tmp_path)
+    proc = tactree("run", str(spec), "--backend", "dryrun", "--no-log", cwd=tmp_path)
     assert proc.returncode == 0, proc.stderr
     assert not (tmp_path / "runs").exists()
     assert sorted(p.name for p in tmp_path.rglob("*")) == before
@@ -130,7 +130,7 @@ def test_run_log_option_writes_there_and_the_result_matches_the_exit_code(logs, 
 
 
 def test_run_live_shows_the_tree_and_keeps_the_exit_code(logs, tmp_path) -> None:
-    proc = tactree("run", str(logs["failing_spec"]), "--live", "--no-log", cwd=tmp_path)
+    proc = tactree("run", str(logs["failing_spec"]), "--backend", "dryrun", "--live", "--no-log", cwd=tmp_path)
     assert proc.returncode == 1
     no_traceback(proc)
     assert proc.stdout.startswith("FAILURE")
@@ -293,7 +293,7 @@ def test_replay_of_a_junk_log_exits_2_without_serving(tmp_path) -> None:
 
 
 def test_run_view_serves_the_live_run_and_stays_up_until_ctrl_c(logs) -> None:
-    proc = start("run", str(DEMO), "--view", "--port", "0", "--pace", "50", "--no-log")
+    proc = start("run", str(DEMO), "--backend", "dryrun", "--view", "--port", "0", "--pace", "50", "--no-log")
     try:
         url = viewer_url(proc)
         runs = get(url + "api/runs")
@@ -324,7 +324,7 @@ def test_sensor_rate_sets_how_often_sensors_are_logged(tmp_path) -> None:
     spec = tmp_path / "wait.yaml"
     spec.write_text("tactree: 1\nname: wait\ntree:\n  skill: wait\n  duration: 1s\n")
     log = tmp_path / "slow.mcap"
-    proc = subprocess.run([sys.executable, "-m", "tactree", "run", str(spec), "--log", str(log), "--sensor-rate", "10"],
+    proc = subprocess.run([sys.executable, "-m", "tactree", "run", str(spec), "--backend", "dryrun", "--log", str(log), "--sensor-rate", "10"],
                           capture_output=True, text=True, check=False)
     assert proc.returncode == 0, proc.stderr
     record = read_log(log)

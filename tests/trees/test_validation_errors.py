@@ -514,7 +514,7 @@ def test_cell_file_not_found(write_spec: WriteSpec) -> None:
 
 def test_error_inside_a_cell_file(write_spec: WriteSpec) -> None:
     cell = (Path(__file__).resolve().parents[2] / "task_specs" / "cells" / "harness_3branch.yaml").read_text()
-    cell_path = write_spec(cell.replace("pitch: 0.0050}", "pitch: -1}", 1), name="cells/bad.yaml")
+    cell_path = write_spec(cell.replace("pitch: 0.0050,", "pitch: -1,", 1), name="cells/bad.yaml")
     line = next(i for i, text in enumerate(cell_path.read_text().splitlines(), 1) if "pitch: -1" in text)
     path = write_spec("""
         tactree: 1
