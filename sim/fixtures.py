@@ -31,8 +31,10 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-__all__ = ["FIXTURE_SOLREF", "FIXTURE_SOLIMP", "TAB_MARGIN", "HolderGeometry", "ClipGeometry", "add_holder", "add_clip"]
+__all__ = ["TAB_ARMATURE", "FIXTURE_SOLREF", "FIXTURE_SOLIMP", "TAB_MARGIN", "HolderGeometry", "ClipGeometry", "add_holder", "add_clip"]
 
+TAB_ARMATURE = 0.03
+"""Armature of a holder tab's slide joint [kg]: a 10.6 N / 3 mm spring on a printed tab's own mass is unstable at 2 ms."""
 FIXTURE_SOLREF = (0.004, 1.0)
 """Contact time constant at its floor (2 time steps), critically damped."""
 FIXTURE_SOLIMP = (0.99, 0.999, 0.0005, 0.5, 2.0)
@@ -222,7 +224,7 @@ def add_holder(parent: mujoco.MjsBody, name: str, pos: Sequence[float], quat: Se
             axis=[1, 0, 0],
             stiffness=[g.tab_stiffness, 0.0, 0.0],
             damping=[g.tab_damping, 0.0, 0.0],
-            armature=0.03,
+            armature=TAB_ARMATURE,
             range=[0.0, travel],
             limited=mujoco.mjtLimited.mjLIMITED_TRUE,
         )

@@ -22,11 +22,12 @@ from dataclasses import dataclass, field
 import mujoco
 import numpy as np
 
+from tactree.errors import BackendError
 from tactree.sim.cell_description import Cell, ConnectorType
 from tactree.sim.end_effectors import GripperParts, GunParts, add_gripper, add_taping_gun
 from tactree.sim.faults import FaultSample
-from tactree.sim.fixtures import ClipGeometry, HolderGeometry, add_clip, add_holder
-from tactree.sim.spatial import quat_from_rpy, rot_z
+from tactree.sim.fixtures import TAB_ARMATURE, ClipGeometry, HolderGeometry, add_clip, add_holder
+from tactree.sim.spatial import quat_from_matrix, quat_from_rpy, rot_z, rpy_matrix
 from tactree.sim.ur5e import ENV_COLLISION, WIRE_COLLISION, add_ur5e
 from tactree.sim.wires import WireChain, add_wire
 
@@ -82,8 +83,6 @@ def connector_exit_heights(conn: ConnectorType, wires: int) -> np.ndarray:
 
 def _placed(xyz: list[float], rpy: list[float], offset: tuple[np.ndarray, float]) -> tuple[np.ndarray, np.ndarray]:
     """A pose moved by a sampled board-plane offset and yaw error: (position, rotation matrix)."""
-    from tactree.sim.spatial import rpy_matrix
-
     delta, yaw = offset
     return np.asarray(xyz, dtype=float) + delta, rot_z(yaw) @ rpy_matrix(rpy)
 
@@ -104,8 +103,6 @@ def _add_connector(spec_body: mujoco.MjsBody, name: str, pos: np.ndarray, quat: 
 def build_scene(cell: Cell, sample: FaultSample) -> CellScene:
     """Compile the MuJoCo model of ``cell`` with the pose and material errors of ``sample``."""
     if set(cell.arms) != {"left", "right"} or cell.arms["left"].tool != "gripper" or cell.arms["right"].tool != "taping_gun":
-        from tactree.errors import BackendError
-
         raise BackendError(f"{cell.source}: the sim backend needs `arms:` with `left` (tool: gripper) and `right` (tool: taping_gun)")
     high = cell.sim.fidelity == "high"
     spec = mujoco.MjSpec()
@@ -126,7 +123,7 @@ def build_scene(cell: Cell, sample: FaultSample) -> CellScene:
                    pos=[0, 0, cell.board.height - _BOARD_THICKNESS / 2], rgba=[0.75, 0.65, 0.45, 1], friction=[0.4, 0.005, 0.0001], **_ENV)
 
     scene = CellScene(cell, spec, None, {}, [], {})  # type: ignore[arg-type]
-    _add_fixtures(world, cell, sample, scene)
+    _add_fixtures(world, cell, sample, scene, spec.option.timestep)
     _add_branches(spec, world, cell, sample, scene, high)
     for name, mount in cell.arms.items():
         pos, rot = np.asarray(mount.base.xyz, dtype=float), mount.base.rpy
@@ -153,7 +150,10 @@ def build_scene(cell: Cell, sample: FaultSample) -> CellScene:
     return scene
 
 
-def _add_fixtures(world: mujoco.MjsBody, cell: Cell, sample: FaultSample, scene: CellScene) -> None:
+def _add_fixtures(world: mujoco.MjsBody, cell: Cell, sample: FaultSample, scene: CellScene, timestep: float) -> None:
+    # The tab joints' damping acts outside the contact solver under implicitfast: above armature / timestep
+    # a tab no longer pushes back and a connector slips through it (see tactree.sim.fixtures).
+    tab_damping = min(HolderGeometry.tab_damping, TAB_ARMATURE / timestep)
     for name, holder in cell.holders.items():
         conn = cell.connector(holder.branch)
         pos, rot = _placed(holder.pose.xyz, holder.pose.rpy, sample.offset(f"holder:{name}"))
@@ -162,17 +162,13 @@ def _add_fixtures(world: mujoco.MjsBody, cell: Cell, sample: FaultSample, scene:
         plate_centre = pos + rot @ np.array([0, 0, -conn.length / 2 + PLATE_HEIGHT / 2])
         geometry = HolderGeometry(housing_half=(conn.width / 2 + LATCH_LIP, conn.depth / 2, PLATE_HEIGHT / 2), seat_depth=0.0015,
                                   tab_force=holder.tab_force, lead_in=0.001, ramp_angle=36.0, friction=0.08,
-                                  base_depth=float(plate_centre[2] - cell.board.height))
-        from tactree.sim.spatial import quat_from_matrix
-
+                                  base_depth=float(plate_centre[2] - cell.board.height), tab_damping=tab_damping)
         add_holder(world, name, plate_centre, quat_from_matrix(rot @ rot_z(np.pi / 2)), geometry)
     geometry = ClipGeometry(wire_radius=cell.wire.radius)
     scene.clip_geometry = geometry
     for name, clip in cell.clips.items():
         pos, rot = _placed(clip.pose.xyz, clip.pose.rpy, sample.offset(f"clip:{name}"))
         scene.clip_frames[name] = (pos, rot)
-        from tactree.sim.spatial import quat_from_matrix
-
         add_clip(world, name, pos, quat_from_matrix(rot), geometry)
 
 
@@ -181,7 +177,6 @@ def _add_branches(spec: mujoco.MjSpec, world: mujoco.MjsBody, cell: Cell, sample
     for name, branch in cell.branches.items():
         conn = cell.connector(name)
         pos, rot = _placed(branch.warehouse.xyz, branch.warehouse.rpy, sample.offset(f"branch:{name}"))
-        from tactree.sim.spatial import quat_from_matrix
 
         # Two rails under the latch plate's lips; they reach past the wire exit face so the hanging wires cannot tip it.
         rail_half = np.array([conn.depth / 2 + 0.004, LATCH_LIP / 2, _SHELF_HEIGHT / 2])

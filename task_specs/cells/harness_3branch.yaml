@@ -32,10 +32,14 @@ branches:
     wire_length: 0.45
     warehouse: {xyz: [-0.60, -0.10, 0.20], rpy: [0, 0, 0]}
 
+# Snap-fit holders (§3.3.4): pose = the locked connector's centre; seat_depth =
+# travel from the tab entry to locked; tab_force = force bending one tab 3 mm.
+# MO6 is the FEA holder of Eq. 3.3 (10.6 N, ≈ 15 N to insert); the LU11 and
+# LU10 tabs are softer so the LU11 peaks near the ≈ 10 N measured in §3.4.1.
 holders:
-  holder_MO6:  {branch: MO6,  pose: {xyz: [-0.40, 0.15, 0.03]}, seat_depth: 0.012}
-  holder_LU11: {branch: LU11, pose: {xyz: [-0.40, 0.00, 0.03]}, seat_depth: 0.012}
-  holder_LU10: {branch: LU10, pose: {xyz: [-0.40, -0.15, 0.03]}, seat_depth: 0.012}
+  holder_MO6:  {branch: MO6,  pose: {xyz: [-0.40, 0.15, 0.03]}, seat_depth: 0.012, tab_force: 10.6}
+  holder_LU11: {branch: LU11, pose: {xyz: [-0.40, 0.00, 0.03]}, seat_depth: 0.012, tab_force: 7.0}
+  holder_LU10: {branch: LU10, pose: {xyz: [-0.40, -0.15, 0.03]}, seat_depth: 0.012, tab_force: 8.5}
 
 # The routing arm (left) carries the gripper with the sensorized finger, the
 # other arm (right) the taping gun (§3.2); both are UR5e on the board's long
