@@ -1,6 +1,6 @@
 """The simulated gripper, taping gun and depth camera of the harness cell.
 
-* :class:`SimGripper`: both fingers are force-limited position servos; a
+* :class:`SimGripper`: the fingers are one force-limited position servo; a
   ``move`` ramps their setpoints at the commanded speed with the commanded
   squeeze limit and is done when the fingers arrive or stall on what they
   hold. Its taxels and ToF sensor are :mod:`tactree.sim.finger_sensors`.
@@ -42,7 +42,7 @@ class SimGripper:
         self.model, self.data, self._issue = model, data, issue
         self._qadr = np.array([model.joint(j).qposadr[0] for j in parts.joints])
         self._dofadr = np.array([model.joint(j).dofadr[0] for j in parts.joints])
-        self._act = np.array([model.actuator(a).id for a in parts.actuators])
+        self._act = model.actuator(parts.actuator).id
         self.taxels, self.tof = taxels, tof
         self._setpoint = float(data.qpos[self._qadr[0]])
         self._target = self._setpoint
@@ -61,7 +61,8 @@ class SimGripper:
         self._target = float(np.clip(width / 2, 0.0, FINGER_STROKE))
         self._speed = max(float(speed), 1e-4) / 2
         self._stalled_since = None
-        self.model.actuator_forcerange[self._act] = [-max_force, max_force]
+        # The one servo pushes both fingers through the coupling: it needs twice the squeeze.
+        self.model.actuator_forcerange[self._act] = [-2 * max_force, 2 * max_force]
         return cmd
 
     def tactile(self) -> np.ndarray:
@@ -119,7 +120,7 @@ class TapingGun:
         self.model, self.data, self.scene, self._issue = scene.model, data, scene, issue
         self._mouth = scene.model.site(parts.mouth_site).id
         self._rotor = scene.model.actuator(parts.rotor_actuator).id
-        self._segments = [(scene.model.body(b).id, w.segment_length, b) for w in scene.wires for b in w.bodies]
+        self._segments = [(scene.model.body(b).id, length, b) for w in scene.wires for b, length in zip(w.bodies, w.segment_lengths, strict=True)]
         self._command: Command | None = None
         self._end = 0.0
         self._binding: list[str] = []

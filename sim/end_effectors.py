@@ -4,8 +4,8 @@
   compliant pad over a 6×2 taxel array (3.55 mm pitch, ≈ 22.6 × 8.4 mm²) and
   a time-of-flight sensor between two "fingernail" teeth at the fingertip,
   looking across the gap at the other finger; the second finger is passive.
-  Both fingers are force-limited position servos (the squeeze is set per
-  command).
+  One force-limited position servo drives both fingers through a joint
+  coupling (the squeeze is set per command), so grasps self-centre.
 * The taping gun of §3.3.6 on the other arm: a housing and a C-shaped rotor
   around a mouth that the wire bundle enters.
 
@@ -31,8 +31,8 @@ FINGER_STROKE = 0.0425
 """Travel of each finger [m]: the gripper opens to 85 mm."""
 PAD_FRICTION = 0.7
 """Pad friction: with 20 N squeeze on each side a held part slips at 2·0.7·20 = 28 N, the pull-test slip of Fig. 3.4."""
-FINGER_KP = 5000.0
-"""Finger servo stiffness [N/m]: 4 mm of squeeze error reaches the usual 20 N force limit."""
+FINGER_KP = 10000.0
+"""Finger servo stiffness [N/m]: 4 mm of squeeze error reaches twice the usual 20 N force limit (it drives both fingers)."""
 
 _PALM_LENGTH = 0.06
 _FINGER_LENGTH = 0.062
@@ -47,7 +47,7 @@ class GripperParts:
     """Names in the built model and the TCP in the flange frame."""
 
     joints: tuple[str, str]
-    actuators: tuple[str, str]
+    actuator: str
     pad_geom: str
     finger_geoms: tuple[str, ...]
     tof_site: str
@@ -66,7 +66,7 @@ def add_gripper(spec: mujoco.MjSpec, flange: mujoco.MjsBody, prefix: str, fricti
     palm = flange.add_body(name=f"{prefix}/palm", pos=[0, 0, 0])
     palm.add_geom(name=f"{prefix}/palm_geom", type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.03, 0.05, _PALM_LENGTH / 2], pos=[0, 0, _PALM_LENGTH / 2],
                   mass=0.6, contype=_GRIP, conaffinity=_GRIP_AFFINITY, rgba=[0.2, 0.2, 0.22, 1])
-    joints, actuators, geoms = [], [], []
+    joints, geoms = [], []
     pad_geom = tof_site = ""
     for side, sign in (("finger_a", 1.0), ("finger_b", -1.0)):
         finger = palm.add_body(name=f"{prefix}/{side}", pos=[0, 0, _PALM_LENGTH])
@@ -86,22 +86,25 @@ def add_gripper(spec: mujoco.MjSpec, flange: mujoco.MjsBody, prefix: str, fricti
                             pos=[x, sign * 0.0023, _FINGER_LENGTH - 0.00135], mass=0.001, contype=_GRIP, conaffinity=_GRIP_AFFINITY,
                             friction=[0.3, 0.005, 0.0001], rgba=[0.3, 0.3, 0.35, 1])
         geoms += [f"{prefix}/{side}_bone", f"{prefix}/{side}_pad", f"{prefix}/{side}_nail0", f"{prefix}/{side}_nail1"]
-        act = spec.add_actuator(name=f"{prefix}/{side}", target=f"{prefix}/{side}", trntype=mujoco.mjtTrn.mjTRN_JOINT)
-        act.set_to_position(kp=FINGER_KP, kv=40.0)
-        act.forcerange = [-20.0, 20.0]
-        act.forcelimited = mujoco.mjtLimited.mjLIMITED_TRUE
-        act.ctrlrange = [0, FINGER_STROKE]
-        act.ctrllimited = mujoco.mjtLimited.mjLIMITED_TRUE
         joints.append(joint.name)
-        actuators.append(act.name)
         if sign > 0:
             pad_geom = pad.name
             # The VL6180X sits between the teeth and looks across the gap (its x axis) at the other finger.
             site = finger.add_site(name=f"{prefix}/tof", pos=[0, 0.0003, _FINGER_LENGTH - 0.0014], quat=[np.cos(-np.pi / 4), 0, 0, np.sin(-np.pi / 4)])
             tof_site = site.name
+    # One force-limited servo drives finger a; finger b follows through a joint coupling, as a parallel
+    # gripper's linkage does, so a grasp centres the part between the fingers.
+    spec.add_equality(name=f"{prefix}/finger_coupling", type=mujoco.mjtEq.mjEQ_JOINT, name1=joints[1], name2=joints[0],
+                      objtype=mujoco.mjtObj.mjOBJ_JOINT, data=[0, 1] + [0] * 10, solref=[0.004, 1.0])
+    act = spec.add_actuator(name=f"{prefix}/fingers", target=joints[0], trntype=mujoco.mjtTrn.mjTRN_JOINT)
+    act.set_to_position(kp=FINGER_KP, kv=40.0)
+    act.forcerange = [-40.0, 40.0]
+    act.forcelimited = mujoco.mjtLimited.mjLIMITED_TRUE
+    act.ctrlrange = [0, FINGER_STROKE]
+    act.ctrllimited = mujoco.mjtLimited.mjLIMITED_TRUE
     tcp = np.array([0.0, 0.0, _PALM_LENGTH + _PAD_CENTRE])
     flange.add_site(name=f"{prefix}/tcp", pos=tcp)
-    return GripperParts((joints[0], joints[1]), (actuators[0], actuators[1]), pad_geom, tuple(geoms), tof_site, tcp)
+    return GripperParts((joints[0], joints[1]), act.name, pad_geom, tuple(geoms), tof_site, tcp)
 
 
 def add_taping_gun(spec: mujoco.MjSpec, flange: mujoco.MjsBody, prefix: str) -> GunParts:

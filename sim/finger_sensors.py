@@ -8,8 +8,9 @@ voltage rises with the pressure it sees and saturates:
 v_i = V_MAX·(1 − exp(−P_i / P_SAT)). An unloaded pad reads 0 V. This is the
 mechanism the indicator of Eq. 3.1–3.2 relies on: a load sliding along the
 pad moves the centroid, and a tangential pull at constant grip shifts it by
-about 0.015 mm/N (so 0.2 mm ≈ 13 N, 0.3 mm ≈ 20 N, between the tab forces of
-§3.3.4 and the 28 N slip of Fig. 3.4).
+about 0.014 mm/N whatever the part (so 0.2 mm ≈ 14 N, 0.25 mm ≈ 18 N, 0.3 mm
+≈ 21 N: above the holders' tab peaks of §3.3.4 and below the 28 N slip of
+Fig. 3.4; measured by ``bench/tactile_calibration.py``).
 
 **Proximity.** A VL6180X-like time-of-flight ray from the fingertip across
 the gap (0–100 mm, Gaussian noise, dropouts): the distance to the first
@@ -33,8 +34,9 @@ P_SAT = 15.0
 """Load at which a taxel reaches 63 % of V_MAX [N]."""
 SPREAD = 2.5e-3
 """Width of the pressure footprint of a point load through the silicone pad [m]."""
-SHEAR_COMPLIANCE = 1.5e-5
-"""Displacement of the pressure pattern per newton of tangential force [m/N]."""
+SHEAR_COMPLIANCE = 6e-5
+"""Displacement of the pressure pattern per newton of tangential force [m/N]. The taxels see it blurred by
+the pad and cut off at the array's ends, so the centroid moves about a quarter of it: ≈ 0.014 mm/N."""
 TOF_RANGE = 0.1
 """Largest distance the VL6180X reports [m]."""
 

@@ -28,7 +28,7 @@ from tactree.sim.end_effectors import GripperParts, GunParts, add_gripper, add_t
 from tactree.sim.faults import FaultSample
 from tactree.sim.fixtures import TAB_ARMATURE, ClipGeometry, HolderGeometry, add_clip, add_holder
 from tactree.sim.spatial import quat_from_matrix, quat_from_rpy, rot_z, rpy_matrix
-from tactree.sim.ur5e import ENV_COLLISION, WIRE_COLLISION, add_ur5e
+from tactree.sim.ur5e import ENV_COLLISION, HOLDER_COLLISION, WIRE_COLLISION, add_ur5e
 from tactree.sim.wires import WireChain, add_wire
 
 __all__ = ["ArmParts", "CellScene", "build_scene", "PLATE_HEIGHT", "LATCH_LIP", "connector_exit_heights"]
@@ -37,6 +37,11 @@ PLATE_HEIGHT = 0.0035
 """Height of the latch plate at the bottom of every connector housing, the part the holder's tabs hook over [m]."""
 LATCH_LIP = 0.003
 """How far the latch plate sticks out on either side of the housing (the tabs' 3 mm bend, §3.3.4) [m]."""
+BACK_SHELL = 0.006
+"""How far the latch plate reaches past the wire face (+x), under the wires' exit pieces, so the wires drop
+beyond its edge and never under the housing [m]."""
+NOSLIP_ITERATIONS = 4
+"""No-slip solver passes per step (see :func:`build_scene`)."""
 HIGH_FIDELITY_TIMESTEP = 0.002
 """Physics step of the ``high`` preset [s]."""
 _BOARD_THICKNESS = 0.02
@@ -95,8 +100,9 @@ def _add_connector(spec_body: mujoco.MjsBody, name: str, pos: np.ndarray, quat: 
              "solref": [0.004, 1.0], "solimp": [0.95, 0.99, 0.0005, 0.5, 2]}
     body.add_geom(name=f"{name}/housing", type=mujoco.mjtGeom.mjGEOM_BOX, size=[conn.depth / 2, conn.width / 2, housing_h / 2],
                   pos=[0, 0, PLATE_HEIGHT / 2], mass=conn.mass * 0.8, rgba=[0.1, 0.1, 0.1, 1], **solid)
-    body.add_geom(name=f"{name}/plate", type=mujoco.mjtGeom.mjGEOM_BOX, size=[conn.depth / 2, conn.width / 2 + LATCH_LIP, PLATE_HEIGHT / 2],
-                  pos=[0, 0, -conn.length / 2 + PLATE_HEIGHT / 2], mass=conn.mass * 0.2, rgba=[0.25, 0.25, 0.25, 1], **solid)
+    body.add_geom(name=f"{name}/plate", type=mujoco.mjtGeom.mjGEOM_BOX,
+                  size=[conn.depth / 2 + BACK_SHELL / 2, conn.width / 2 + LATCH_LIP, PLATE_HEIGHT / 2],
+                  pos=[BACK_SHELL / 2, 0, -conn.length / 2 + PLATE_HEIGHT / 2], mass=conn.mass * 0.2, rgba=[0.25, 0.25, 0.25, 1], **solid)
     return body
 
 
@@ -112,6 +118,9 @@ def build_scene(cell: Cell, sample: FaultSample) -> CellScene:
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
     spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
     spec.option.impratio = 10
+    # MuJoCo's soft friction lets a squeezed part creep (≈ 1 mm at 10 N on the pad); a few no-slip iterations
+    # make static friction hold, so a 20 N grasp slips at 2·0.7·20 = 28 N, the slip of Fig. 3.4.
+    spec.option.noslip_iterations = NOSLIP_ITERATIONS
     spec.visual.global_.offwidth = 1280
     spec.visual.global_.offheight = 960
     world = spec.worldbody
@@ -123,7 +132,7 @@ def build_scene(cell: Cell, sample: FaultSample) -> CellScene:
                    pos=[0, 0, cell.board.height - _BOARD_THICKNESS / 2], rgba=[0.75, 0.65, 0.45, 1], friction=[0.4, 0.005, 0.0001], **_ENV)
 
     scene = CellScene(cell, spec, None, {}, [], {})  # type: ignore[arg-type]
-    _add_fixtures(world, cell, sample, scene, spec.option.timestep)
+    _add_fixtures(spec, world, cell, sample, scene, spec.option.timestep)
     _add_branches(spec, world, cell, sample, scene, high)
     for name, mount in cell.arms.items():
         pos, rot = np.asarray(mount.base.xyz, dtype=float), mount.base.rpy
@@ -150,7 +159,7 @@ def build_scene(cell: Cell, sample: FaultSample) -> CellScene:
     return scene
 
 
-def _add_fixtures(world: mujoco.MjsBody, cell: Cell, sample: FaultSample, scene: CellScene, timestep: float) -> None:
+def _add_fixtures(spec: mujoco.MjSpec, world: mujoco.MjsBody, cell: Cell, sample: FaultSample, scene: CellScene, timestep: float) -> None:
     # The tab joints' damping acts outside the contact solver under implicitfast: above armature / timestep
     # a tab no longer pushes back and a connector slips through it (see tactree.sim.fixtures).
     tab_damping = min(HolderGeometry.tab_damping, TAB_ARMATURE / timestep)
@@ -158,12 +167,17 @@ def _add_fixtures(world: mujoco.MjsBody, cell: Cell, sample: FaultSample, scene:
         conn = cell.connector(holder.branch)
         pos, rot = _placed(holder.pose.xyz, holder.pose.rpy, sample.offset(f"holder:{name}"))
         scene.holder_frames[name] = (pos, rot)
-        # The holder's own frame sits at the latch plate's centre; its x runs across the plate (the tabs' side).
-        plate_centre = pos + rot @ np.array([0, 0, -conn.length / 2 + PLATE_HEIGHT / 2])
-        geometry = HolderGeometry(housing_half=(conn.width / 2 + LATCH_LIP, conn.depth / 2, PLATE_HEIGHT / 2), seat_depth=0.0015,
-                                  tab_force=holder.tab_force, lead_in=0.001, ramp_angle=36.0, friction=0.08,
-                                  base_depth=float(plate_centre[2] - cell.board.height), tab_damping=tab_damping)
+        # The holder's own frame sits at the latch plate's centre; its x runs across the plate (the tabs' side)
+        # and its -y is the connector's +x, the face the wires leave by.
+        plate_centre = pos + rot @ np.array([BACK_SHELL / 2, 0, -conn.length / 2 + PLATE_HEIGHT / 2])
+        geometry = HolderGeometry(housing_half=(conn.width / 2 + LATCH_LIP, conn.depth / 2 + BACK_SHELL / 2, PLATE_HEIGHT / 2), seat_depth=0.0015,
+                                  tab_force=holder.tab_force, lead_in=0.001, ramp_angle=32.0, friction=0.08,
+                                  base_depth=float(plate_centre[2] - cell.board.height), tab_damping=tab_damping,
+                                  wire_side_open=True)
         add_holder(world, name, plate_centre, quat_from_matrix(rot @ rot_z(np.pi / 2)), geometry)
+        for geom in spec.geoms:  # the holder's wire slot: wires pass it, parts and fingers do not
+            if geom.name.startswith(f"{name}/"):
+                geom.contype, geom.conaffinity = HOLDER_COLLISION, ENV_COLLISION
     geometry = ClipGeometry(wire_radius=cell.wire.radius)
     scene.clip_geometry = geometry
     for name, clip in cell.clips.items():
@@ -178,18 +192,18 @@ def _add_branches(spec: mujoco.MjSpec, world: mujoco.MjsBody, cell: Cell, sample
         conn = cell.connector(name)
         pos, rot = _placed(branch.warehouse.xyz, branch.warehouse.rpy, sample.offset(f"branch:{name}"))
 
-        # Two rails under the latch plate's lips; they reach past the wire exit face so the hanging wires cannot tip it.
-        rail_half = np.array([conn.depth / 2 + 0.004, LATCH_LIP / 2, _SHELF_HEIGHT / 2])
+        # Two rails under the latch plate's lips, as long as the plate.
+        rail_half = np.array([conn.depth / 2 + BACK_SHELL / 2, LATCH_LIP / 2, _SHELF_HEIGHT / 2])
         for side in (-1.0, 1.0):
-            centre = np.array([0.004, side * (conn.width / 2 + LATCH_LIP / 2), -conn.length / 2 - _SHELF_HEIGHT / 2])
+            centre = np.array([BACK_SHELL / 2, side * (conn.width / 2 + LATCH_LIP / 2), -conn.length / 2 - _SHELF_HEIGHT / 2])
             world.add_geom(name=f"warehouse/{name}_rail{int(side > 0)}", type=mujoco.mjtGeom.mjGEOM_BOX, size=rail_half,
                            pos=pos + rot @ centre, quat=quat_from_matrix(rot), rgba=[0.4, 0.4, 0.45, 1], friction=[0.8, 0.005, 0.0001],
                            **_ENV)
         body = _add_connector(world, f"{name}/connector", pos, quat_from_matrix(rot), conn)
         scene.connectors[name] = body.name
         for k, z in enumerate(connector_exit_heights(conn, branch.wires)):
-            scene.wires.append(add_wire(body, f"{name}/wire{k}", name, k, np.array([conn.depth / 2 + cell.wire.radius, 0.0, z]),
-                                        branch.wire_length, wire_model, sample.wire_stiffness.get(name, 1.0),
+            scene.wires.append(add_wire(body, f"{name}/wire{k}", name, k, np.array([conn.depth / 2, 0.0, z]),
+                                        BACK_SHELL + cell.wire.radius, branch.wire_length, wire_model, sample.wire_stiffness.get(name, 1.0),
                                         sample.wire_friction.get(name, 1.0), self_contact=high))
 
 

@@ -41,7 +41,7 @@ class GroundTruth:
     def wire_points(self, wire: str) -> np.ndarray:
         """Centreline points of ``wire`` in the world, shape (n + 1, 3) [m]."""
         chain, ids = self._wires[wire]
-        return chain_points(self.data, ids, chain.segment_length, per_segment=8)
+        return chain_points(self.data, ids, np.asarray(chain.segment_lengths), per_segment=8)
 
     def wires_in_clip(self, clip: str) -> list[str]:
         """Names of the wires with a centreline point retained by ``clip``."""

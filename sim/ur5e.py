@@ -19,7 +19,7 @@ import numpy as np
 
 from tactree.sim.spatial import quat_from_matrix, rot_x
 
-__all__ = ["UR5E", "ArmKinematics", "add_ur5e", "ARM_COLLISION", "ENV_COLLISION", "WIRE_COLLISION"]
+__all__ = ["UR5E", "ArmKinematics", "add_ur5e", "ARM_COLLISION", "ENV_COLLISION", "HOLDER_COLLISION", "WIRE_COLLISION"]
 
 ENV_COLLISION = 1
 """contype bit of the board, fixtures, connectors and tools."""
@@ -27,6 +27,9 @@ ARM_COLLISION = 2
 """contype bit of arm links: they touch the environment and wires, never each other."""
 WIRE_COLLISION = 4
 """contype bit of wire segments (wire–wire contacts are a fidelity setting)."""
+HOLDER_COLLISION = 8
+"""contype bit of connector holders: they touch connectors and the gripper, while wires pass them as through
+the slot a real holder leaves for them."""
 
 
 @dataclass(frozen=True)

@@ -1,12 +1,12 @@
 """Wires as deformable linear objects: chains of capsules joined by elastic ball joints.
 
-A wire of length L is ``n = round(L / segment_length)`` capsule bodies, each
-hinged to the previous one by a ball joint whose stiffness is the wire's
-bending (and torsion) stiffness, the discrete-elastic-rod picture without
-stretching. The chain hangs from the connector's back face at the exit
-height of Eq. 3.5's counting; its rest shape is straight along the exit
-direction, straight down from a connector as it hangs in the warehouse, so
-the elastic joints hold no energy at the start. Chains are ordinary MuJoCo bodies, so the
+A wire is a chain of capsule bodies (``segment_length`` long, a few shorter
+ones near the connector), each hinged to the previous one by a ball joint
+whose stiffness is the wire's bending (and torsion) stiffness, the
+discrete-elastic-rod picture without stretching. It leaves the connector's
+back face at the exit height of Eq. 3.5's counting through a stiff exit
+piece over the back shell, then turns down: its rest shape is the branch as
+it hangs in the warehouse, so the elastic joints hold no energy at the start. Chains are ordinary MuJoCo bodies, so the
 fingers, clips, the board and rays of the proximity sensor all see them
 without special cases. (MuJoCo 4's 1D ``flexcomp`` rods were measured slower
 and need the discrete integrator; see docs/benchmarks.md.)
@@ -22,11 +22,15 @@ import numpy as np
 from tactree.sim.cell_description import WireModel
 from tactree.sim.ur5e import ENV_COLLISION, WIRE_COLLISION
 
-__all__ = ["WireChain", "add_wire", "chain_points", "HANG_DOWN"]
+__all__ = ["WireChain", "add_wire", "chain_points", "HANG_DOWN", "EXIT_LENGTHS"]
 
 HANG_DOWN = np.array([np.cos(np.pi / 4), 0.0, np.sin(np.pi / 4), 0.0])
-"""Orientation of a wire's first segment in its connector: +x turned down to −z, so a hung branch is at rest."""
+"""Rest turn of a wire where it leaves the back shell: +x turned down to −z, so a hung branch is at rest."""
 
+EXIT_LENGTHS = (0.01, 0.02)
+"""Lengths of the two short segments after a wire's exit piece [m], so it can bend close to the connector."""
+EXIT_STIFFNESS = 0.05
+"""Joint stiffness of the exit piece, the wire's strain relief in the housing's back shell [N·m/rad]."""
 WIRE_COLOURS = ((0.85, 0.15, 0.1), (0.1, 0.35, 0.85), (0.95, 0.8, 0.1), (0.1, 0.6, 0.2), (0.55, 0.2, 0.7), (0.95, 0.5, 0.1))
 
 
@@ -39,37 +43,42 @@ class WireChain:
     index: int
     bodies: tuple[str, ...]
     joints: tuple[str, ...]
-    segment_length: float
+    segment_lengths: tuple[float, ...]
+    """Length of each segment, the short exit segment first [m]."""
     radius: float
 
 
-def add_wire(parent: mujoco.MjsBody, name: str, branch: str, index: int, exit_pos: np.ndarray, length: float, model: WireModel,
-             stiffness_scale: float = 1.0, friction_scale: float = 1.0, self_contact: bool = False) -> WireChain:
-    """Build wire ``name`` as a child chain of ``parent`` starting at ``exit_pos`` (parent frame), hanging down."""
-    n = max(2, int(round(length / model.segment_length)))
-    seg = length / n
-    mass = model.mass_per_length * seg
+def add_wire(parent: mujoco.MjsBody, name: str, branch: str, index: int, exit_pos: np.ndarray, exit_length: float, length: float,
+             model: WireModel, stiffness_scale: float = 1.0, friction_scale: float = 1.0, self_contact: bool = False) -> WireChain:
+    """Build wire ``name`` as a child chain of ``parent``: a stiff, contact-free exit piece of ``exit_length``
+    from ``exit_pos`` along +x (inside the housing's back shell), then the wire hanging down from its end."""
+    rest = length - exit_length - sum(EXIT_LENGTHS)
+    n = max(2, int(round(rest / model.segment_length)))
+    lengths = [exit_length, *EXIT_LENGTHS, *[rest / n] * n]
     rgba = [*WIRE_COLOURS[index % len(WIRE_COLOURS)], 1.0]
     affinity = ENV_COLLISION | (WIRE_COLLISION if self_contact else 0)
     bodies, joints = [], []
-    body, pos, quat = parent, np.asarray(exit_pos, dtype=float), HANG_DOWN
-    for k in range(n):
+    body, pos, quat = parent, np.asarray(exit_pos, dtype=float), np.array([1.0, 0.0, 0.0, 0.0])
+    for k, seg in enumerate(lengths):
         body = body.add_body(name=f"{name}/s{k}", pos=pos, quat=quat)
-        joint = body.add_joint(name=f"{name}/j{k}", type=mujoco.mjtJoint.mjJNT_BALL, stiffness=[model.bend_stiffness * stiffness_scale, 0, 0],
+        stiffness = EXIT_STIFFNESS if k == 0 else model.bend_stiffness * stiffness_scale
+        joint = body.add_joint(name=f"{name}/j{k}", type=mujoco.mjtJoint.mjJNT_BALL, stiffness=[stiffness, 0, 0],
                                damping=[model.damping, 0, 0], armature=1e-6)
+        contact = {"contype": WIRE_COLLISION, "conaffinity": affinity} if k > 0 else {"contype": 0, "conaffinity": 0}
         body.add_geom(name=f"{name}/g{k}", type=mujoco.mjtGeom.mjGEOM_CAPSULE, fromto=[0, 0, 0, seg, 0, 0], size=[model.radius, 0, 0],
-                      mass=mass, friction=[model.friction * friction_scale, 0.005, 0.0001], contype=WIRE_COLLISION,
-                      conaffinity=affinity, condim=3, rgba=rgba, solref=[0.004, 1.0])
+                      mass=model.mass_per_length * seg, friction=[model.friction * friction_scale, 0.005, 0.0001], condim=3, rgba=rgba,
+                      solref=[0.004, 1.0], **contact)
         bodies.append(body.name)
         joints.append(joint.name)
-        pos, quat = np.array([seg, 0.0, 0.0]), np.array([1.0, 0.0, 0.0, 0.0])
-    return WireChain(name, branch, index, tuple(bodies), tuple(joints), seg, model.radius)
+        pos, quat = np.array([seg, 0.0, 0.0]), (HANG_DOWN if k == 0 else np.array([1.0, 0.0, 0.0, 0.0]))
+    return WireChain(name, branch, index, tuple(bodies), tuple(joints), tuple(lengths), model.radius)
 
 
-def chain_points(data: mujoco.MjData, body_ids: np.ndarray, segment_length: float, per_segment: int = 1) -> np.ndarray:
+def chain_points(data: mujoco.MjData, body_ids: np.ndarray, lengths: np.ndarray, per_segment: int = 1) -> np.ndarray:
     """Centreline points of a chain, ``per_segment`` per segment plus the free tip, shape (n·per_segment + 1, 3) [m]."""
     starts = data.xpos[body_ids]
     axes = data.xmat[body_ids].reshape(-1, 3, 3)[:, :, 0]
-    fractions = np.arange(per_segment) / per_segment * segment_length
-    points = (starts[:, None, :] + fractions[None, :, None] * axes[:, None, :]).reshape(-1, 3)
-    return np.vstack([points, starts[-1] + axes[-1] * segment_length])
+    fractions = np.arange(per_segment) / per_segment
+    offsets = np.asarray(lengths)[:, None] * fractions[None, :]
+    points = (starts[:, None, :] + offsets[:, :, None] * axes[:, None, :]).reshape(-1, 3)
+    return np.vstack([points, starts[-1] + axes[-1] * lengths[-1]])

@@ -18,7 +18,9 @@ from typing import Annotated
 import numpy as np
 from pydantic import Field
 
+from tactree.backend import Pose
 from tactree.perception.tactile_indicator import centroid, indicator_norm
+from tactree.sim.spatial import rpy_matrix
 from tactree.skills.base import Program, SkillBehaviour, skill
 from tactree.skills.common import ArmName, GripForce, MotionParams, approach, retreat, set_gripper
 from tactree.trees.refs import BranchName
@@ -34,6 +36,7 @@ class PlaceConnectorParams(MotionParams):
     max_travel: Annotated[Length, Field(gt=0, le=0.05, description="insertion travel limit")] = 0.02
     slip_force: Annotated[Force, Field(gt=0, description="wrist force that aborts the insertion (slip, Fig. 3.4)")] = 28.0
     grip_force: GripForce = 20.0
+    wire_lead: Annotated[Length, Field(ge=0, le=0.3, description="how far on the wires' side the carried branch comes in from, so they trail out behind it")] = 0.1
     arm: ArmName = "left"
 
 
@@ -65,7 +68,12 @@ class PlaceConnector(SkillBehaviour):
         axis /= np.linalg.norm(axis)
         locked = holder.pose.pose().offset(tuple(-axis * conn.grasp_height))
         start = locked.offset(tuple(-axis * holder.seat_depth))
-        yield arm.move_to(start.offset(tuple(-axis * p.approach_height)), p.speed)
+        above = start.offset(tuple(-axis * p.approach_height))
+        # Come in from the side the wires leave by (the housing's +x), so they trail out behind the
+        # connector instead of being folded under it into the holder.
+        exit_side = rpy_matrix(holder.pose.pose().rpy_world)[:, 0]
+        yield arm.move_to(Pose(above.offset(tuple(exit_side * p.wire_lead)).p_world, locked.rpy_world), p.speed)
+        yield arm.move_to(above, p.speed)
         yield arm.move_to(start, p.speed)
         yield self.sleep(0.2)  # let the carried branch stop swinging before the pad's rest position is taken
         rest = centroid(gripper.tactile())

@@ -66,7 +66,7 @@ def test_default_cell_lookups():
     lu11 = cell.connector("LU11")
     assert (lu11.poles, lu11.length, lu11.first_wire_offset, lu11.pitch) == (3, 0.022, 0.004, 0.005)
     assert cell.holder_for("MO6").seat_depth == 0.012
-    assert cell.holder_for("MO6").tab_force == 10.6  # the default: Eq. 3.3
+    assert cell.holder_for("MO6").tab_force == 8.0
     assert cell.holder_for("LU11").insertion_axis == [0.0, 0.0, -1.0]  # the default axis
     assert cell.clip_pose("clip4").p_world == (0.0, 0.05, 0.02)
     assert cell.clip_pose("clip4").rpy_world == pytest.approx((0.0, 0.0, math.radians(30)))  # bare degrees
@@ -81,7 +81,7 @@ def test_default_cell_describes_the_simulated_cell():
     assert cell.arms["right"].base.rpy[2] == pytest.approx(math.pi / 2)
     assert (cell.sim.timestep, cell.sim.fidelity) == (0.004, "fast")
     assert cell.wire.segment_length == 0.04
-    assert cell.connector("MO6").grasp_height == 0.008
+    assert cell.connector("MO6").grasp_height == 0.011
     assert cell.faults is None  # the shipped cell is the nominal one
 
 
