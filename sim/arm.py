@@ -87,7 +87,6 @@ class SimArm:
         self.ik = ArmIK(parts.base_pos, parts.base_quat, parts.tcp_pos, np.array([1.0, 0, 0, 0]))
         joints = [model.joint(f"{self.name}/j{k}") for k in range(1, 7)]
         self._qadr = np.array([j.qposadr[0] for j in joints])
-        self._dofadr = np.array([j.dofadr[0] for j in joints])
         self._act = np.array([model.actuator(f"{self.name}/j{k}").id for k in range(1, 7)])
         self._tcp = model.site(f"{self.name}/tcp").id
         self._ft_site = model.site(f"{self.name}/ft").id

@@ -21,7 +21,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from tactree.backend import Command
+from tactree.backend import Command, CommandStatus
 from tactree.errors import BackendError
 from tactree.sim.arm import SimArm
 from tactree.sim.cell_description import Cell
@@ -62,6 +62,8 @@ class SimBackend:
         self._issued: list[Command] = []
         self._observers: list[Callable[[SimBackend], None]] = []
         self._step_count = 0
+        self.failure: str | None = None
+        """Why the world can no longer be trusted (the physics diverged), or ``None``."""
         f = self.faults
         self.arms: dict[str, SimArm] = {
             name: SimArm(parts, self.model, self.data, self._issue, lambda: self.data.time, self.noise, self.sample.ft_bias.get(name, np.zeros(3)),
@@ -104,6 +106,8 @@ class SimBackend:
         return np.random.default_rng([self.seed, key, self._step_count])
 
     def _issue(self, cmd: Command) -> Command:
+        if self.failure is not None:
+            cmd.status, cmd.reason = CommandStatus.FAILED, self.failure
         self._issued.append(cmd)
         return cmd
 
@@ -111,6 +115,7 @@ class SimBackend:
     def step(self, dt: float) -> None:
         n = max(1, int(round(dt / self.model.opt.timestep)))
         h = self.model.opt.timestep
+        unstable = self.data.warning[mujoco.mjtWarning.mjWARN_BADQACC].number
         for _ in range(n):
             t = self.data.time
             for arm in self.arms.values():
@@ -119,12 +124,22 @@ class SimBackend:
                 gripper.control(h)
             mujoco.mj_step(self.model, self.data)
             self._step_count += 1
+        if self.data.warning[mujoco.mjtWarning.mjWARN_BADQACC].number > unstable:
+            self._diverged(f"the physics diverged at t = {self.clock.t:.3f} s (MuJoCo reset the world); try `sim.fidelity: high`")
         t = self.data.time
         for device in (*self.arms.values(), *self.grippers.values(), *self.tools.values()):
             device.update(t)
         self.clock.t += dt
         for observer in list(self._observers):
             observer(self)
+
+    def _diverged(self, reason: str) -> None:
+        """MuJoCo reset an unstable simulation: nothing that was running can be trusted, so all of it fails."""
+        self.failure = reason
+        for cmd in self._issued:
+            if not cmd.done:
+                cmd.status, cmd.reason = CommandStatus.FAILED, reason
+        self.stop_all()
 
     def add_step_observer(self, observer: Callable[[SimBackend], None]) -> None:
         """Call ``observer(backend)`` after every tick (video recorders, the interactive viewer)."""

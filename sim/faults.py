@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING, Annotated
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
-from tactree.trees.units import AngleDeg, Force, Length, LengthMM
+from tactree.trees.units import AngleDeg, Force, LengthMM
 
 if TYPE_CHECKING:
     from tactree.sim.cell_description import Cell

@@ -1,4 +1,4 @@
-"""Small rotation helpers shared by the scene builder, IK and sensors (numpy, no MuJoCo state)."""
+"""Small rotation helpers shared by the scene builder, IK and sensors (``rpy_matrix`` lives with :class:`~tactree.backend.Pose`)."""
 
 from __future__ import annotations
 
@@ -6,6 +6,8 @@ from collections.abc import Sequence
 
 import mujoco
 import numpy as np
+
+from tactree.backend import rpy_matrix
 
 __all__ = ["rot_x", "rot_z", "rpy_matrix", "matrix_rpy", "quat_from_matrix", "quat_from_rpy", "TOOL_DOWN"]
 
@@ -18,17 +20,6 @@ def rot_x(angle: float) -> np.ndarray:
 def rot_z(angle: float) -> np.ndarray:
     c, s = np.cos(angle), np.sin(angle)
     return np.array([[c, -s, 0], [s, c, 0], [0, 0, 1.0]])
-
-
-def rpy_matrix(rpy: Sequence[float]) -> np.ndarray:
-    """R = Rz(yaw)·Ry(pitch)·Rx(roll) for roll/pitch/yaw [rad] about fixed world axes."""
-    r, p, y = (float(v) for v in rpy)
-    cr, sr, cp, sp, cy, sy = np.cos(r), np.sin(r), np.cos(p), np.sin(p), np.cos(y), np.sin(y)
-    return np.array([
-        [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
-        [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
-        [-sp, cp * sr, cp * cr],
-    ])
 
 
 def matrix_rpy(m: np.ndarray) -> tuple[float, float, float]:

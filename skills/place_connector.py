@@ -20,7 +20,6 @@ from pydantic import Field
 
 from tactree.backend import Pose
 from tactree.perception.tactile_indicator import centroid, indicator_norm
-from tactree.sim.spatial import rpy_matrix
 from tactree.skills.base import Program, SkillBehaviour, skill
 from tactree.skills.common import ArmName, GripForce, MotionParams, approach, retreat, set_gripper
 from tactree.trees.refs import BranchName
@@ -71,7 +70,7 @@ class PlaceConnector(SkillBehaviour):
         above = start.offset(tuple(-axis * p.approach_height))
         # Come in from the side the wires leave by (the housing's +x), so they trail out behind the
         # connector instead of being folded under it into the holder.
-        exit_side = rpy_matrix(holder.pose.pose().rpy_world)[:, 0]
+        exit_side = holder.pose.pose().rotation()[:, 0]
         yield arm.move_to(Pose(above.offset(tuple(exit_side * p.wire_lead)).p_world, locked.rpy_world), p.speed)
         yield arm.move_to(above, p.speed)
         yield arm.move_to(start, p.speed)

@@ -22,6 +22,7 @@ if TYPE_CHECKING:
 
 __all__ = [
     "Pose",
+    "rpy_matrix",
     "Wrench",
     "CommandStatus",
     "Command",
@@ -51,6 +52,21 @@ class Pose:
     def distance(self, other: Pose) -> float:
         """Euclidean distance between the two positions [m]."""
         return float(np.linalg.norm(np.subtract(self.p_world, other.p_world)))
+
+    def rotation(self) -> np.ndarray:
+        """The orientation as a rotation matrix (see :func:`rpy_matrix`)."""
+        return rpy_matrix(self.rpy_world)
+
+
+def rpy_matrix(rpy: Sequence[float]) -> np.ndarray:
+    """R = Rz(yaw)·Ry(pitch)·Rx(roll) for roll/pitch/yaw [rad] about fixed world axes."""
+    r, p, y = (float(v) for v in rpy)
+    cr, sr, cp, sp, cy, sy = np.cos(r), np.sin(r), np.cos(p), np.sin(p), np.cos(y), np.sin(y)
+    return np.array([
+        [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+        [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+        [-sp, cp * sr, cp * cr],
+    ])
 
 
 @dataclass(frozen=True)

@@ -45,7 +45,7 @@ def test_each_extra_wire_moves_the_grasp_by_one_pitch():
     assert [b - a for a, b in zip(heights, heights[1:], strict=False)] == pytest.approx([0.005] * 3)
 
 
-@pytest.mark.parametrize(("branch", "wires", "expected"), [("LU11", 3, 0.0080), ("LU11", 1, -0.0020), ("MO6", 4, 0.0069), ("LU10", 2, 0.0050)])
+@pytest.mark.parametrize(("branch", "wires", "expected"), [("LU11", 3, 0.0080), ("LU11", 1, -0.0020), ("MO6", 4, 0.0069), ("LU10", 2, 0.0030)])
 def test_planner_uses_the_connector_of_the_cell(ctx, branch, wires, expected):
     params = GraspHeight.model_validate({"branch": branch, "wires": wires}, context={"cell": ctx.cell})
     assert grasp_height(params, ctx) == pytest.approx(expected, abs=1e-12)

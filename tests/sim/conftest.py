@@ -82,8 +82,8 @@ def quat(m: np.ndarray) -> np.ndarray:
 def lay_branch(b, branch: str, pos, wire_yaws) -> None:
     """Put ``branch``'s connector upright (identity orientation) with its centre at ``pos``, at rest.
 
-    Its wires hang straight down from the connector in the warehouse; moved over the board they would
-    start inside it, so each wire is turned at its exit joint to leave the exit face horizontally at
+    Its wires hang straight down past the back shell in the warehouse; moved over the board they would
+    start inside it, so each wire is turned at its first joints to leave the exit face horizontally at
     the given yaw (about world z, 0 = +x), straight, and the exit joint's spring reference follows, so
     the chain starts at rest without stored bending energy. Gravity then lays the wires on what is below.
     """
@@ -104,8 +104,8 @@ def lay_branch(b, branch: str, pos, wire_yaws) -> None:
         for k, name in enumerate(wire.joints):
             joint = m.joint(name)
             a = joint.qposadr[0]
-            # The exit segment's rest orientation in the connector is HANG_DOWN (+x turned to -z, i.e. Ry(+90°)).
-            q = quat(rot_y(-np.pi / 2) @ rot_z(yaw)) if k == 0 else np.array([1.0, 0.0, 0.0, 0.0])
+            # The exit piece leaves the face along +x; the next segment's rest turn is HANG_DOWN (Ry(+90°)), undone here.
+            q = {0: quat(rot_z(yaw)), 1: quat(rot_y(-np.pi / 2))}.get(k, np.array([1.0, 0.0, 0.0, 0.0]))
             d.qpos[a : a + 4] = q
             m.qpos_spring[a : a + 4] = q
             d.qvel[joint.dofadr[0] : joint.dofadr[0] + 3] = 0.0

@@ -89,9 +89,9 @@ def test_cell_faults_block_is_checked_with_positions(tmp_path):
     text = DEFAULT_CELL.read_text(encoding="utf-8") + "faults: {clip_pose: {position: 2}, tactile_noise: -1}\n"
     path = tmp_path / "cell.yaml"
     path.write_text(text, encoding="utf-8")
-    cell, diags = load(path)
+    cell, errors = load(path)
     assert cell is None
-    (error,) = diags.errors
+    (error,) = errors
     assert error.path == "faults.tactile_noise"
     assert error.loc.line == text.count("\n")
 
@@ -154,11 +154,11 @@ def test_missing_field_is_reported_at_its_mapping(tmp_path):
 
 
 def test_bad_value_is_reported_at_the_value(tmp_path):
-    path = edited(tmp_path, "pitch: 0.0046}", "pitch: -1}")
+    path = edited(tmp_path, "pitch: 0.0046,", "pitch: -1,")
     _, errors = load(path)
     (error,) = errors
     assert error.path == "connector_types.MO6.pitch"
-    assert (error.loc.line, error.loc.col) == position_of(path, "-1}")
+    assert (error.loc.line, error.loc.col) == position_of(path, "-1,")
     assert "greater than 0" in error.message
 
 
@@ -173,7 +173,7 @@ def test_unknown_field_is_reported_at_its_key(tmp_path):
 def test_every_problem_of_a_cell_is_reported(tmp_path):
     path = tmp_path / "cell.yaml"
     path.write_text(
-        SHIPPED.replace("    wires: 2\n", "").replace("pitch: 0.0046}", "pitch: -1}"),
+        SHIPPED.replace("    wires: 2\n", "").replace("pitch: 0.0046,", "pitch: -1,"),
         encoding="utf-8",
     )
     _, errors = load(path)
