@@ -67,9 +67,8 @@ def _phases(fidelity: str, camera: bool) -> dict[str, float]:
     rtf["idle"] = (backend.clock.now() - t0) / (time.perf_counter() - start)
 
     result = tactree.run(spec, backend=_KeepOpen(backend), rate=1 / TICK)
-    if result.status != "SUCCESS":
-        raise SystemExit(f"place_lu11 did not succeed: {result.failure}")
     rtf["place"] = result.sim_time / result.wall_time
+    rtf["placed"] = float(result.status == "SUCCESS" and backend.truth.connector_locked("LU11"))
 
     arm, gripper = backend.arms["left"], backend.grippers["left"]
     holder = np.asarray(cell.holders["holder_LU11"].pose.xyz)
@@ -125,10 +124,11 @@ def main() -> None:
             results[fidelity].append(json.loads(out.strip().splitlines()[-1]))
     camera = "off" if args.no_camera else "10 Hz"
     print(f"real-time factor (sim s / wall s), median of {args.repeats}, camera {camera}")
-    print(f"{'fidelity':10s} {'dofs':>6s} {'idle':>7s} {'place':>7s} {'route':>7s}")
+    print(f"{'fidelity':10s} {'dofs':>6s} {'idle':>7s} {'place':>7s} {'route':>7s}  LU11 locked")
     for fidelity, runs in results.items():
         med = {k: statistics.median(r[k] for r in runs) for k in ("idle", "place", "route", "nv")}
-        print(f"{fidelity:10s} {med['nv']:6.0f} {med['idle']:6.2f}× {med['place']:6.2f}× {med['route']:6.2f}×")
+        locked = sum(int(r["placed"]) for r in runs)
+        print(f"{fidelity:10s} {med['nv']:6.0f} {med['idle']:6.2f}× {med['place']:6.2f}× {med['route']:6.2f}×  {locked}/{len(runs)}")
 
 
 if __name__ == "__main__":

@@ -10,7 +10,7 @@ the board.
 Fidelity presets (``sim.fidelity`` in the cell):
 
 * ``fast`` (default): the cell's ``sim.timestep`` (4 ms in the shipped
-  cell), wire segments of ``wire.segment_length`` (40 mm) and no wire–wire
+  cell), wire segments of ``wire.segment_length`` (50 mm) and no wire–wire
   contacts, so wires pass through each other;
 * ``high``: a 2 ms step, segments a third as long and wire–wire contacts on.
 """
@@ -42,6 +42,8 @@ BACK_SHELL = 0.006
 beyond its edge and never under the housing [m]."""
 NOSLIP_ITERATIONS = 4
 """No-slip solver passes per step (see :func:`build_scene`)."""
+HIGH_FIDELITY_MEMORY = 512 * 2**20
+"""Arena size of the ``high`` preset's model [bytes]."""
 HIGH_FIDELITY_TIMESTEP = 0.002
 """Physics step of the ``high`` preset [s]."""
 _BOARD_THICKNESS = 0.02
@@ -121,8 +123,12 @@ def build_scene(cell: Cell, sample: FaultSample) -> CellScene:
     # MuJoCo's soft friction lets a squeezed part creep (≈ 1 mm at 10 N on the pad); a few no-slip iterations
     # make static friction hold, so a 20 N grasp slips at 2·0.7·20 = 28 N, the slip of Fig. 3.4.
     spec.option.noslip_iterations = NOSLIP_ITERATIONS
-    spec.visual.global_.offwidth = 1280
-    spec.visual.global_.offheight = 960
+    if high:
+        spec.memory = HIGH_FIDELITY_MEMORY  # wire–wire contacts need a larger constraint arena
+    # The offscreen buffer only as large as the biggest image rendered (the camera, a 640×480 video):
+    # software GL pays per buffer pixel on every frame.
+    spec.visual.global_.offwidth = max(640, cell.camera.width)
+    spec.visual.global_.offheight = max(480, cell.camera.height)
     world = spec.worldbody
     world.add_light(name="sun", pos=[0, -0.5, 2.5], dir=[0, 0.2, -1], diffuse=[0.8, 0.8, 0.8])
     world.add_geom(name="floor", type=mujoco.mjtGeom.mjGEOM_PLANE, size=[3, 3, 0.1], pos=[0, 0, cell.board.height - 0.75],

@@ -80,7 +80,7 @@ def test_default_cell_describes_the_simulated_cell():
     assert cell.arms["left"].home == pytest.approx([0.0, -math.pi / 2, math.pi / 2, -math.pi / 2, -math.pi / 2, 0.0])  # bare degrees
     assert cell.arms["right"].base.rpy[2] == pytest.approx(math.pi / 2)
     assert (cell.sim.timestep, cell.sim.fidelity) == (0.004, "fast")
-    assert cell.wire.segment_length == 0.04
+    assert cell.wire.segment_length == 0.05
     assert cell.connector("MO6").grasp_height == 0.011
     assert cell.faults is None  # the shipped cell is the nominal one
 
