@@ -51,7 +51,7 @@ arms:
   right: {base: {xyz: [0.10, 0.45, 0.0], rpy: [0, 0, 90]}, home: [0, -90, 90, -90, -90, 0], tool: taping_gun}
 
 # Physics: a 4 ms step and 50 mm wire segments run the cell ≈ 2–3× real time on
-# one core; `fidelity: high` takes 2 ms, 13 mm segments and wire–wire contacts.
+# one core; `fidelity: high` takes 2 ms, 17 mm segments and wire–wire contacts.
 sim: {timestep: 0.004, fidelity: fast}
 wire: {radius: 0.0012, segment_length: 0.05, bend_stiffness: 0.001, damping: 0.0002, mass_per_length: 0.024, friction: 0.5}
 
