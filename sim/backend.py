@@ -14,6 +14,7 @@ reading a sensor more often (a log, a live view) changes nothing else.
 
 from __future__ import annotations
 
+import logging
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -33,6 +34,14 @@ from tactree.sim.truth import GroundTruth
 
 __all__ = ["SimBackend", "SETTLE_TIME"]
 
+_log = logging.getLogger("tactree.sim")
+
+
+def _route_mujoco_warnings() -> None:
+    """Send MuJoCo's warnings to the ``tactree.sim`` logger instead of a MUJOCO_LOG.TXT in the working directory."""
+    if mujoco.get_mju_user_warning() is None:
+        mujoco.set_mju_user_warning(lambda text: _log.warning("MuJoCo: %s", text))
+
 SETTLE_TIME = 1.0
 """Physics time the wires get to settle before the run's clock starts [s]."""
 
@@ -51,6 +60,7 @@ class SimBackend:
     name = "sim"
 
     def __init__(self, cell: Cell, faults: SimFaults | None = None, seed: int | None = None) -> None:
+        _route_mujoco_warnings()
         self.cell = cell
         self.seed = 0 if seed is None else int(seed)
         self.faults = faults or cell.faults or SimFaults()
