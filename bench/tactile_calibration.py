@@ -22,6 +22,7 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import statistics
+import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -99,14 +100,12 @@ def insertion(branch: str, seed: int) -> Insertion:
     from tactree.sim.backend import SimBackend
 
     cell = _cell()
-    spec_text = (f"tactree: 1\ncell: cells/harness_3branch.yaml\ntree:\n  skill: place_connector\n  connector: {branch}\n"
+    spec_text = (f"tactree: 1\ncell: harness_3branch\ntree:\n  skill: place_connector\n  connector: {branch}\n"
                  f"  indicator_threshold: {THRESHOLDS[branch] * 1e3}\n")
-    path = Path(tactree.__file__).resolve().parent.parent / "task_specs" / f".bench_{branch}.yaml"
-    path.write_text(spec_text, encoding="utf-8")
-    try:
+    with tempfile.TemporaryDirectory() as folder:
+        path = Path(folder) / f"place_{branch}.yaml"
+        path.write_text(spec_text, encoding="utf-8")
         spec = tactree.load(path)
-    finally:
-        path.unlink()
     b = SimBackend(cell, seed=seed)
     holder_z = cell.holder_for(branch).pose.xyz[2]
     held = cell.connector(branch).width + 0.001

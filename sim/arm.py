@@ -6,8 +6,9 @@ an unreachable sample fails the command at once with the reason. The line is
 timed with a trapezoidal speed profile whose speed is lowered until no joint
 exceeds its speed limit, and the joint setpoints are interpolated every
 physics step. ``move_to`` succeeds once the TCP has settled within 1 mm of
-the target (or fails if it is held back by contact); ``move_linear`` is a
-guarded move and succeeds when its setpoint has travelled the whole way.
+the target, or within 5 mm after half a second; further away it fails as
+held back by contact. ``move_linear`` is a guarded move and succeeds when
+its setpoint has travelled the whole way.
 
 The F/T sensor reads the wrench the tool receives from the world: the
 MuJoCo force/torque sensor at the flange minus the tool's own weight, tared
@@ -34,7 +35,7 @@ CARTESIAN_ACCEL = 0.8
 """TCP acceleration of the speed profile [m/s²]."""
 SETTLE_TOLERANCE = 1e-3
 """TCP distance to the target at which a ``move_to`` is done [m]."""
-SETTLE_TIME = 0.5
+SETTLE_TIMEOUT = 0.5
 """Longest wait for the TCP to settle after the setpoint arrived [s]."""
 BLOCKED_DISTANCE = 5e-3
 """A TCP further than this from its target after settling was held back [m]."""
@@ -46,7 +47,6 @@ class _Motion:
     plan: LinePlan
     duration: float
     speed: float
-    accel: float
     start: float
     guarded: bool
     target: np.ndarray
@@ -172,9 +172,8 @@ class SimArm:
             dq_ds = np.abs(np.diff(plan.q, axis=0)) / np.diff(plan.s)[:, None]
             worst = float(np.max(dq_ds / self._qd_max[None, :]))
             speed = min(speed, 1.0 / worst) if worst > 0 else speed
-        accel = CARTESIAN_ACCEL
-        duration = _duration(s_total, speed, accel) if s_total > 0 else 0.0
-        self._motion = _Motion(cmd, plan, duration, speed, accel, self._now(), guarded, p_goal)
+        duration = _duration(s_total, speed, CARTESIAN_ACCEL) if s_total > 0 else 0.0
+        self._motion = _Motion(cmd, plan, duration, speed, self._now(), guarded, p_goal)
         return cmd
 
     def control(self, t: float) -> None:
@@ -184,7 +183,7 @@ class SimArm:
             return
         elapsed = t - m.start
         s_total = float(m.plan.s[-1])
-        s = _profile(s_total, m.speed, m.accel, min(elapsed, m.duration)) if s_total > 0 else 0.0
+        s = _profile(s_total, m.speed, CARTESIAN_ACCEL, min(elapsed, m.duration)) if s_total > 0 else 0.0
         q = np.array([np.interp(s, m.plan.s, m.plan.q[:, k]) for k in range(6)])
         self._setpoint = q
         self.data.ctrl[self._act] = q
@@ -207,7 +206,7 @@ class SimArm:
         m.settle_since = t if m.settle_since is None else m.settle_since
         if error <= SETTLE_TOLERANCE:
             m.command.status = CommandStatus.SUCCEEDED
-        elif t - m.settle_since >= SETTLE_TIME:
+        elif t - m.settle_since >= SETTLE_TIMEOUT:
             if error <= BLOCKED_DISTANCE:
                 m.command.status = CommandStatus.SUCCEEDED
             else:

@@ -48,10 +48,13 @@ SETTLE_TIME = 1.0
 
 @dataclass
 class _Clock:
-    t: float = 0.0
+    """Run time: physics time since the end of the settling."""
+
+    data: mujoco.MjData
+    start: float = 0.0
 
     def now(self) -> float:
-        return self.t
+        return float(self.data.time) - self.start
 
 
 class SimBackend:
@@ -68,7 +71,9 @@ class SimBackend:
         self.scene: CellScene = build_scene(cell, self.sample)
         self.model = self.scene.model
         self.data = mujoco.MjData(self.model)
-        self.clock = _Clock()
+        self.clock = _Clock(self.data)
+        self.warnings: list[str] = []
+        """Problems that did not stop the run (a video that could not be written)."""
         self._issued: list[Command] = []
         self._observers: list[Callable[[SimBackend], None]] = []
         self._step_count = 0
@@ -106,9 +111,11 @@ class SimBackend:
         mujoco.mj_forward(self.model, self.data)
         for _ in range(int(round(SETTLE_TIME / self.model.opt.timestep))):
             mujoco.mj_step(self.model, self.data)
+        if self.data.warning[mujoco.mjtWarning.mjWARN_BADQACC].number:
+            raise BackendError(f"{self.cell.source}: the cell's physics diverged while settling; check its geometry or use `sim.fidelity: high`")
         for arm in self.arms.values():
             arm.tare()
-        self._t0 = self.data.time
+        self.clock.start = float(self.data.time)
 
     def noise(self, stream: str) -> np.random.Generator:
         """A generator for sensor ``stream`` at the current physics step (same seed, stream and step → same draws)."""
@@ -135,13 +142,20 @@ class SimBackend:
             mujoco.mj_step(self.model, self.data)
             self._step_count += 1
         if self.data.warning[mujoco.mjtWarning.mjWARN_BADQACC].number > unstable:
-            self._diverged(f"the physics diverged at t = {self.clock.t:.3f} s (MuJoCo reset the world); try `sim.fidelity: high`")
+            self._diverged(f"the physics diverged at t = {self.clock.now():.3f} s (MuJoCo reset the world); try `sim.fidelity: high`")
         t = self.data.time
         for device in (*self.arms.values(), *self.grippers.values(), *self.tools.values()):
             device.update(t)
-        self.clock.t += dt
         for observer in list(self._observers):
-            observer(self)
+            try:
+                observer(self)
+            except Exception as exc:  # a recorder that fails must not end the run
+                self._observers.remove(observer)
+                self.warnings.append(f"{exc}; recording stopped")
+                _log.warning("%s; recording stopped", exc)
+                closer = getattr(observer, "close", None)
+                if closer is not None:
+                    closer()
 
     def _diverged(self, reason: str) -> None:
         """MuJoCo reset an unstable simulation: nothing that was running can be trusted, so all of it fails."""

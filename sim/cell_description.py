@@ -80,7 +80,7 @@ class Holder(_Strict):
     branch: str
     pose: PoseSpec
     insertion_axis: Annotated[list[float], Field(min_length=3, max_length=3)] = [0.0, 0.0, -1.0]
-    seat_depth: Annotated[Length, Field(gt=0)] = 0.008
+    seat_depth: Annotated[Length, Field(gt=0, description="how far above its locked pose the insertion starts")] = 0.008
     tab_force: Annotated[Force, Field(gt=0, le=100, description="force bending one snap-fit tab by its travel (Eq. 3.3)")] = 10.6
 
 
@@ -108,7 +108,8 @@ class WireModel(_Strict):
 
     radius: Annotated[Length, Field(gt=0, le=0.01)] = 0.0012
     segment_length: Annotated[Length, Field(gt=0.002, le=0.1)] = 0.025
-    bend_stiffness: Annotated[float, Field(gt=0, description="joint stiffness per joint [N·m/rad]")] = 0.004
+    bend_stiffness: Annotated[float, Field(gt=0, description="joint stiffness between two segments of segment_length [N·m/rad]; "
+                                                              "times segment_length it is the wire's EI")] = 0.004
     damping: Annotated[float, Field(ge=0, description="joint damping [N·m·s/rad]")] = 0.0005
     mass_per_length: Annotated[float, Field(gt=0, description="[kg/m]")] = 0.024
     friction: Annotated[float, Field(gt=0, le=3)] = 0.5

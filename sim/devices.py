@@ -57,7 +57,9 @@ class SimGripper:
         if self._command is not None:
             self._command.cancel()
         cmd = self._issue(Command(self.name, "move", details={"width": width, "max_force": max_force}))
-        self._command = None if cmd.done else cmd
+        if cmd.done:
+            return cmd
+        self._command = cmd
         self._target = float(np.clip(width / 2, 0.0, FINGER_STROKE))
         self._speed = max(float(speed), 1e-4) / 2
         self._stalled_since = None
@@ -85,6 +87,8 @@ class SimGripper:
     def update(self, t: float) -> None:
         cmd = self._command
         if cmd is None or cmd.done:
+            if cmd is not None and cmd.status is not CommandStatus.SUCCEEDED:
+                self._target = self._setpoint  # cancelled or failed: the fingers stop where they are
             self._command = None
             return
         if abs(self._setpoint - self._target) > 1e-9:
@@ -128,27 +132,28 @@ class TapingGun:
         """Frame name → wire segment bodies taped there."""
 
     def _frame(self, at: str) -> np.ndarray | None:
-        cell = self.scene.cell
-        if at in cell.clips:
-            return np.asarray(cell.clips[at].pose.xyz, dtype=float)
-        if at in cell.holders:
-            return np.asarray(cell.holders[at].pose.xyz, dtype=float)
-        return None
+        """Where the named clip or holder really is (the gun is either there or not, whatever the cell file says)."""
+        frames = self.scene.clip_frames.get(at) or self.scene.holder_frames.get(at)
+        return None if frames is None else frames[0]
 
     def segments_in_mouth(self) -> list[str]:
-        """Wire segment bodies whose centre is inside the gun's mouth now."""
+        """Wire segment bodies that pass through the gun's mouth now."""
         centre = self.data.site_xpos[self._mouth]
         axis = self.data.site_xmat[self._mouth].reshape(3, 3)[:, 0]
         found = []
         for body, length, name in self._segments:
-            mid = self.data.xpos[body] + self.data.xmat[body].reshape(3, 3)[:, 0] * (length / 2)
-            rel = mid - centre
+            start, direction = self.data.xpos[body], self.data.xmat[body].reshape(3, 3)[:, 0]
+            nearest = start + direction * float(np.clip((centre - start) @ direction, 0.0, length))  # the segment's point nearest the mouth
+            rel = nearest - centre
             along = float(rel @ axis)
             if abs(along) <= self.MOUTH_HALF_WIDTH and np.linalg.norm(rel - along * axis) <= self.MOUTH_RADIUS:
                 found.append(name)
         return found
 
     def trigger(self, at: str) -> Command:
+        if self._command is not None:
+            self._command.cancel()
+            self._command = None
         cmd = self._issue(Command(self.name, "trigger", details={"at": at}))
         if cmd.done:
             return cmd
@@ -195,16 +200,16 @@ def _weld_here(model: mujoco.MjModel, data: mujoco.MjData, eq_name: str, body_na
     """Activate the weld ``eq_name`` holding ``body_name`` at its current pose in the world."""
     eq = model.equality(eq_name).id
     body = model.body(body_name).id
-    pos, quat = data.xpos[body], data.xquat[body]
-    # relpose is body2's (the world's) pose in body1's frame: the inverse of the body's pose.
+    # mjEQ_WELD data: anchor in body2 (the world) [0:3], anchor in body1 [3:6], body1-to-body2 rotation [6:10],
+    # torque scale [10], and [11] = 0 so that mj_setConst keeps this pose instead of recomputing it from qpos0.
+    # Anchoring at the segment itself keeps the lever arm short, so the soft weld holds (≈ 0.1 mm, not cm).
     inv_quat = np.zeros(4)
-    mujoco.mju_negQuat(inv_quat, quat)
-    inv_pos = np.zeros(3)
-    mujoco.mju_rotVecQuat(inv_pos, -pos, inv_quat)
-    model.eq_data[eq, 0:3] = 0.0
-    model.eq_data[eq, 3:6] = inv_pos
+    mujoco.mju_negQuat(inv_quat, data.xquat[body])
+    model.eq_data[eq, 0:3] = data.xpos[body]
+    model.eq_data[eq, 3:6] = 0.0
     model.eq_data[eq, 6:10] = inv_quat
     model.eq_data[eq, 10] = 1.0
+    model.eq_data[eq, 11] = 0.0
     data.eq_active[eq] = 1
 
 

@@ -49,7 +49,6 @@ class GripperParts:
     joints: tuple[str, str]
     actuator: str
     pad_geom: str
-    finger_geoms: tuple[str, ...]
     tof_site: str
     tcp_pos: np.ndarray
 
@@ -66,7 +65,7 @@ def add_gripper(spec: mujoco.MjSpec, flange: mujoco.MjsBody, prefix: str, fricti
     palm = flange.add_body(name=f"{prefix}/palm", pos=[0, 0, 0])
     palm.add_geom(name=f"{prefix}/palm_geom", type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.03, 0.05, _PALM_LENGTH / 2], pos=[0, 0, _PALM_LENGTH / 2],
                   mass=0.6, contype=_GRIP, conaffinity=_GRIP_AFFINITY, rgba=[0.2, 0.2, 0.22, 1])
-    joints, geoms = [], []
+    joints = []
     pad_geom = tof_site = ""
     for side, sign in (("finger_a", 1.0), ("finger_b", -1.0)):
         finger = palm.add_body(name=f"{prefix}/{side}", pos=[0, 0, _PALM_LENGTH])
@@ -85,7 +84,6 @@ def add_gripper(spec: mujoco.MjSpec, flange: mujoco.MjsBody, prefix: str, fricti
             finger.add_geom(name=f"{prefix}/{side}_nail{k}", type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.001, 0.002, 0.00135],
                             pos=[x, sign * 0.0023, _FINGER_LENGTH - 0.00135], mass=0.001, contype=_GRIP, conaffinity=_GRIP_AFFINITY,
                             friction=[0.3, 0.005, 0.0001], rgba=[0.3, 0.3, 0.35, 1])
-        geoms += [f"{prefix}/{side}_bone", f"{prefix}/{side}_pad", f"{prefix}/{side}_nail0", f"{prefix}/{side}_nail1"]
         joints.append(joint.name)
         if sign > 0:
             pad_geom = pad.name
@@ -104,11 +102,11 @@ def add_gripper(spec: mujoco.MjSpec, flange: mujoco.MjsBody, prefix: str, fricti
     act.ctrllimited = mujoco.mjtLimited.mjLIMITED_TRUE
     tcp = np.array([0.0, 0.0, _PALM_LENGTH + _PAD_CENTRE])
     flange.add_site(name=f"{prefix}/tcp", pos=tcp)
-    return GripperParts((joints[0], joints[1]), act.name, pad_geom, tuple(geoms), tof_site, tcp)
+    return GripperParts((joints[0], joints[1]), act.name, pad_geom, tof_site, tcp)
 
 
 def add_taping_gun(spec: mujoco.MjSpec, flange: mujoco.MjsBody, prefix: str) -> GunParts:
-    """The taping gun: a 0.45 kg housing and a C-shaped rotor turning about the mouth's axis (tool x)."""
+    """The taping gun (under 0.5 kg, §3.3.6): a housing, and a C-shaped rotor turning about the mouth's axis (tool x)."""
     gun = flange.add_body(name=f"{prefix}/gun", pos=[0, 0, 0])
     gun.add_geom(name=f"{prefix}/gun_housing", type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.025, 0.035, 0.05], pos=[0, 0, 0.05], mass=0.35,
                  contype=_GRIP, conaffinity=ENV_COLLISION, rgba=[0.15, 0.35, 0.6, 1])

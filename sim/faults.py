@@ -18,6 +18,7 @@ from typing import TYPE_CHECKING, Annotated
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
+from tactree.perception.tactile_indicator import TAXEL_COLS, TAXEL_ROWS
 from tactree.trees.units import AngleDeg, Force, LengthMM
 
 if TYPE_CHECKING:
@@ -25,7 +26,7 @@ if TYPE_CHECKING:
 
 __all__ = ["PoseError", "SimFaults", "FaultSample", "sample_faults"]
 
-TAXELS = 12
+TAXELS = TAXEL_ROWS * TAXEL_COLS
 
 
 class _Strict(BaseModel):

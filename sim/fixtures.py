@@ -19,7 +19,7 @@ Contact settings: fixture geoms carry ``priority=1`` so their friction, ``solref
 and ``solimp`` govern contacts with the light connectors and wire segments
 (10-20 g and 0.6 g), which would otherwise sink millimetres into soft default
 contacts under a few newtons. Tab joints carry armature so their explicit springs
-stay stable at the cell's 2 ms time step.
+stay stable at the cell's 2–4 ms time steps.
 """
 
 from __future__ import annotations
@@ -34,7 +34,7 @@ import numpy as np
 __all__ = ["TAB_ARMATURE", "FIXTURE_SOLREF", "FIXTURE_SOLIMP", "TAB_MARGIN", "HolderGeometry", "ClipGeometry", "add_holder", "add_clip"]
 
 TAB_ARMATURE = 0.03
-"""Armature of a holder tab's slide joint [kg]: a 10.6 N / 3 mm spring on a printed tab's own mass is unstable at 2 ms."""
+"""Armature of a holder tab's slide joint [kg]: a 10.6 N / 3 mm spring on a printed tab's own mass is unstable at 2–4 ms steps."""
 FIXTURE_SOLREF = (0.004, 1.0)
 """Contact time constant at its floor (2 time steps), critically damped."""
 FIXTURE_SOLIMP = (0.99, 0.999, 0.0005, 0.5, 2.0)
@@ -58,7 +58,7 @@ class HolderGeometry:
     tab_travel: float = 0.003
     """Tab deflection at ``tab_force``; also how far each hook overlaps the housing's top face."""
     ramp_angle: float = 25.0
-    """Ramp inclination from the insertion axis; with ``friction`` it sets the ~13 N insertion peak."""
+    """Ramp inclination from the insertion axis; with ``friction`` and the tab force it sets the insertion peak (25°: ≈ 13 N at 10.6 N tabs)."""
     lead_in: float = 0.002
     """Horizontal size of the entry funnel beyond the housing's footprint (lateral error tolerated)."""
     clearance: float = 0.0004
@@ -197,7 +197,7 @@ def add_holder(parent: mujoco.MjsBody, name: str, pos: Sequence[float], quat: Se
     c, lead, d = g.clearance, g.lead_in, g.tab_travel
     wall_top, (tip, hook) = -hz + g.seat_depth, g._tab_tip()
     if wall_top + lead >= hook:
-        raise ValueError(f"{name}: seat_depth + lead_in must stay below the housing top ({g.seat_depth} + {lead} >= {2 * hz + c})")
+        raise ValueError(f"{name}: seat_depth + lead_in must stay below the tab hooks ({g.seat_depth} + {lead} >= {hook - wall_top + g.seat_depth})")
     child, body = _scratch()
     t, travel = lead + 0.001, 1.3 * d
     ox, oy = hx + c, hy + c

@@ -28,7 +28,7 @@ from tactree.sim.end_effectors import GripperParts, GunParts, add_gripper, add_t
 from tactree.sim.faults import FaultSample
 from tactree.sim.fixtures import TAB_ARMATURE, ClipGeometry, HolderGeometry, add_clip, add_holder
 from tactree.sim.spatial import quat_from_matrix, quat_from_rpy, rot_z, rpy_matrix
-from tactree.sim.ur5e import ENV_COLLISION, HOLDER_COLLISION, WIRE_COLLISION, add_ur5e
+from tactree.sim.ur5e import ARM_COLLISION, ENV_COLLISION, HOLDER_COLLISION, WIRE_COLLISION, add_ur5e
 from tactree.sim.wires import WireChain, add_wire
 
 __all__ = ["ArmParts", "CellScene", "build_scene", "PLATE_HEIGHT", "LATCH_LIP", "connector_exit_heights"]
@@ -47,7 +47,7 @@ HIGH_FIDELITY_MEMORY = 512 * 2**20
 HIGH_FIDELITY_TIMESTEP = 0.002
 """Physics step of the ``high`` preset [s]."""
 _BOARD_THICKNESS = 0.02
-_ENV = {"contype": ENV_COLLISION, "conaffinity": ENV_COLLISION | WIRE_COLLISION | 2}
+_ENV = {"contype": ENV_COLLISION, "conaffinity": ENV_COLLISION | WIRE_COLLISION | ARM_COLLISION}
 _SHELF_HEIGHT = 0.02
 
 
@@ -57,7 +57,6 @@ class ArmParts:
     base_pos: np.ndarray
     base_quat: np.ndarray
     home: np.ndarray
-    tool: str
     gripper: GripperParts | None
     gun: GunParts | None
     tcp_pos: np.ndarray
@@ -68,7 +67,6 @@ class CellScene:
     """A compiled cell: the model and the names the backend looks things up by."""
 
     cell: Cell
-    spec: mujoco.MjSpec
     model: mujoco.MjModel
     arms: dict[str, ArmParts]
     wires: list[WireChain]
@@ -98,7 +96,7 @@ def _add_connector(spec_body: mujoco.MjsBody, name: str, pos: np.ndarray, quat: 
     body = spec_body.add_body(name=name, pos=pos, quat=quat)
     body.add_freejoint(name=f"{name}/free")
     housing_h = conn.length - PLATE_HEIGHT
-    solid = {"contype": ENV_COLLISION, "conaffinity": ENV_COLLISION | WIRE_COLLISION | 2, "friction": [0.5, 0.005, 0.0001],
+    solid = {"contype": ENV_COLLISION, "conaffinity": ENV_COLLISION | WIRE_COLLISION | ARM_COLLISION, "friction": [0.5, 0.005, 0.0001],
              "solref": [0.004, 1.0], "solimp": [0.95, 0.99, 0.0005, 0.5, 2]}
     body.add_geom(name=f"{name}/housing", type=mujoco.mjtGeom.mjGEOM_BOX, size=[conn.depth / 2, conn.width / 2, housing_h / 2],
                   pos=[0, 0, PLATE_HEIGHT / 2], mass=conn.mass * 0.8, rgba=[0.1, 0.1, 0.1, 1], **solid)
@@ -137,7 +135,7 @@ def build_scene(cell: Cell, sample: FaultSample) -> CellScene:
     world.add_geom(name="board", type=mujoco.mjtGeom.mjGEOM_BOX, size=[bx, by, _BOARD_THICKNESS / 2],
                    pos=[0, 0, cell.board.height - _BOARD_THICKNESS / 2], rgba=[0.75, 0.65, 0.45, 1], friction=[0.4, 0.005, 0.0001], **_ENV)
 
-    scene = CellScene(cell, spec, None, {}, [], {})  # type: ignore[arg-type]
+    scene = CellScene(cell, None, {}, [], {})  # type: ignore[arg-type]
     _add_fixtures(spec, world, cell, sample, scene, spec.option.timestep)
     _add_branches(spec, world, cell, sample, scene, high)
     for name, mount in cell.arms.items():
@@ -154,12 +152,12 @@ def build_scene(cell: Cell, sample: FaultSample) -> CellScene:
         else:
             gun = add_taping_gun(spec, flange, name)
             tcp = gun.tcp_pos
-        scene.arms[name] = ArmParts(name, pos, quat, np.asarray(mount.home, dtype=float), mount.tool, gripper, gun, tcp)
+        scene.arms[name] = ArmParts(name, pos, quat, np.asarray(mount.home, dtype=float), gripper, gun, tcp)
     _add_cameras(world, cell)
     for wire in scene.wires:
         for body in wire.bodies:
             eq = spec.add_equality(name=f"tape/{body}", type=mujoco.mjtEq.mjEQ_WELD, name1=body, objtype=mujoco.mjtObj.mjOBJ_BODY,
-                                   active=False, solref=[0.01, 1.0])
+                                   active=False, solref=[2 * spec.option.timestep, 1.0], solimp=[0.99, 0.999, 0.001, 0.5, 2])
             scene.tape_welds[body] = eq.name
     scene.model = spec.compile()
     return scene
@@ -194,6 +192,7 @@ def _add_fixtures(spec: mujoco.MjSpec, world: mujoco.MjsBody, cell: Cell, sample
 
 def _add_branches(spec: mujoco.MjSpec, world: mujoco.MjsBody, cell: Cell, sample: FaultSample, scene: CellScene, high: bool) -> None:
     wire_model = cell.wire.model_copy(update={"segment_length": cell.wire.segment_length / 3}) if high else cell.wire
+    rigidity = cell.wire.bend_stiffness * cell.wire.segment_length  # EI: the same wire whatever the segments
     for name, branch in cell.branches.items():
         conn = cell.connector(name)
         pos, rot = _placed(branch.warehouse.xyz, branch.warehouse.rpy, sample.offset(f"branch:{name}"))
@@ -209,7 +208,7 @@ def _add_branches(spec: mujoco.MjSpec, world: mujoco.MjsBody, cell: Cell, sample
         scene.connectors[name] = body.name
         for k, z in enumerate(connector_exit_heights(conn, branch.wires)):
             scene.wires.append(add_wire(body, f"{name}/wire{k}", name, k, np.array([conn.depth / 2, 0.0, z]),
-                                        BACK_SHELL + cell.wire.radius, branch.wire_length, wire_model, sample.wire_stiffness.get(name, 1.0),
+                                        BACK_SHELL + cell.wire.radius, branch.wire_length, wire_model, rigidity, sample.wire_stiffness.get(name, 1.0),
                                         sample.wire_friction.get(name, 1.0), self_contact=high))
 
 
@@ -218,5 +217,6 @@ def _add_cameras(world: mujoco.MjsBody, cell: Cell) -> None:
     # MuJoCo cameras look along their −z: a camera with identity orientation looks straight down.
     world.add_camera(name="depth", pos=cam.xyz, fovy=float(np.degrees(cam.fovy)))
     world.add_camera(name="overview", pos=[0.0, -1.6, 1.3], xyaxes=[1, 0, 0, 0, 0.63, 0.77], fovy=50)
-    world.add_camera(name="follow", mode=mujoco.mjtCamLight.mjCAMLIGHT_TRACKCOM, targetbody="left/flange", pos=[0.3, -0.6, 0.5],
-                     xyaxes=[1, 0.3, 0, -0.2, 0.6, 0.77], fovy=45)
+    # Fixed in the world, turning to look at the routing arm's wrist.
+    world.add_camera(name="follow", mode=mujoco.mjtCamLight.mjCAMLIGHT_TARGETBODYCOM, targetbody="left/flange", pos=[0.1, -0.9, 0.6],
+                     fovy=40)

@@ -10,13 +10,15 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from tactree.sim.scene import PLATE_HEIGHT, CellScene
+from tactree.sim.scene import CellScene
 from tactree.sim.wires import chain_points
 
 __all__ = ["GroundTruth", "LOCK_TOLERANCE"]
 
 LOCK_TOLERANCE = 1e-3
 """A connector whose centre is within this of its holder's locked position, along the axis, is locked [m]."""
+LATERAL_TOLERANCE = 3e-3
+"""…and within this across it [m]."""
 
 
 class GroundTruth:
@@ -36,7 +38,7 @@ class GroundTruth:
         name = next(n for n, h in self.scene.cell.holders.items() if h is holder)
         pos, rot = self.scene.holder_frames[name]
         local = rot.T @ (self.connector_pose(branch)[0] - pos)
-        return bool(abs(local[2]) <= LOCK_TOLERANCE and np.linalg.norm(local[:2]) <= PLATE_HEIGHT)
+        return bool(abs(local[2]) <= LOCK_TOLERANCE and np.linalg.norm(local[:2]) <= LATERAL_TOLERANCE)
 
     def wire_points(self, wire: str) -> np.ndarray:
         """Centreline points of ``wire`` in the world, shape (n + 1, 3) [m]."""

@@ -44,8 +44,6 @@ class ArmKinematics:
     q_max: tuple[float, ...]
     qd_max: tuple[float, ...]
     """Joint speed limits [rad/s]."""
-    qdd_max: tuple[float, ...]
-    """Joint acceleration limits used for motion timing [rad/s²]."""
     torque_max: tuple[float, ...]
     link_radius: tuple[float, ...]
 
@@ -59,7 +57,6 @@ UR5E = ArmKinematics(
     q_min=(-_TWO_PI, -_TWO_PI, -np.pi, -_TWO_PI, -_TWO_PI, -_TWO_PI),
     q_max=(_TWO_PI, _TWO_PI, np.pi, _TWO_PI, _TWO_PI, _TWO_PI),
     qd_max=(np.pi,) * 6,
-    qdd_max=(4.0,) * 6,
     torque_max=(150.0, 150.0, 150.0, 28.0, 28.0, 28.0),
     link_radius=(0.06, 0.054, 0.045, 0.038, 0.038, 0.032),
 )
@@ -70,7 +67,7 @@ SERVO_KP = 4000.0
 SERVO_KV = 120.0
 """Servo damping [N·m·s/rad]."""
 ARMATURE = 0.1
-"""Reflected rotor inertia [kg·m²] (harmonic drives); keeps the stiff servos stable at 2 ms."""
+"""Reflected rotor inertia [kg·m²] (harmonic drives); keeps the stiff servos stable at 2–4 ms steps."""
 
 
 def add_ur5e(spec: mujoco.MjSpec, parent: mujoco.MjsBody, prefix: str, pos: np.ndarray, quat: np.ndarray,

@@ -15,6 +15,7 @@ if TYPE_CHECKING:
 __all__ = ["VideoRecorder"]
 
 _COSTLY = (mujoco.mjtRndFlag.mjRND_SHADOW, mujoco.mjtRndFlag.mjRND_REFLECTION)
+VIDEO_SUFFIXES = (".mp4", ".mkv", ".mov", ".avi")
 
 
 class VideoRecorder:
@@ -24,12 +25,17 @@ class VideoRecorder:
         import imageio.v2 as imageio
 
         self.path = Path(path)
-        self.path.parent.mkdir(parents=True, exist_ok=True)
+        if self.path.suffix.lower() not in VIDEO_SUFFIXES:
+            raise BackendError(f"{self.path}: a video file must end in {', '.join(VIDEO_SUFFIXES)}")
+        self._writer = None
+        self._renderer = None
         try:
+            self.path.parent.mkdir(parents=True, exist_ok=True)
+            self._renderer = mujoco.Renderer(model, height, width)
             self._writer = imageio.get_writer(str(self.path), fps=fps, codec="libx264", quality=7, macro_block_size=8)
-        except Exception as exc:  # no ffmpeg, an unwritable path
-            raise BackendError(f"{self.path}: cannot write the video: {exc}") from exc
-        self._renderer = mujoco.Renderer(model, height, width)
+        except Exception as exc:  # no GL, no ffmpeg, an unwritable path
+            self.close()
+            raise BackendError(f"{self.path}: cannot record the video: {exc}") from exc
         self._camera = camera
         self._period = 1.0 / fps
         self._next = 0.0
@@ -38,15 +44,25 @@ class VideoRecorder:
     def __call__(self, backend: SimBackend) -> None:
         if backend.clock.now() + 1e-9 < self._next:
             return
-        self._renderer.update_scene(backend.data, camera=self._camera)
+        self._renderer.update_scene(backend.data, camera=self._camera)  # type: ignore[union-attr]
         for flag in _COSTLY:  # software GL (Mesa llvmpipe) spends two thirds of a frame on these
-            self._renderer.scene.flags[flag] = 0
-        self._writer.append_data(self._renderer.render())
-        self.frames += 1
-        self._next += self._period
+            self._renderer.scene.flags[flag] = 0  # type: ignore[union-attr]
+        image = self._renderer.render()  # type: ignore[union-attr]
+        try:
+            while backend.clock.now() + 1e-9 >= self._next:  # ticks longer than a frame repeat it, so time stays true
+                self._writer.append_data(image)  # type: ignore[union-attr]
+                self.frames += 1
+                self._next += self._period
+        except Exception as exc:  # the disk filled up, ffmpeg died
+            raise BackendError(f"{self.path}: writing the video failed: {exc}") from exc
 
     def close(self) -> None:
         if self._writer is not None:
-            self._writer.close()
-            self._writer = None
+            writer, self._writer = self._writer, None
+            try:
+                writer.close()
+            except Exception:  # noqa: BLE001 - a broken writer is already reported; closing must not raise again
+                pass
+        if self._renderer is not None:
             self._renderer.close()
+            self._renderer = None

@@ -49,9 +49,16 @@ class WireChain:
 
 
 def add_wire(parent: mujoco.MjsBody, name: str, branch: str, index: int, exit_pos: np.ndarray, exit_length: float, length: float,
-             model: WireModel, stiffness_scale: float = 1.0, friction_scale: float = 1.0, self_contact: bool = False) -> WireChain:
+             model: WireModel, rigidity: float, stiffness_scale: float = 1.0, friction_scale: float = 1.0,
+             self_contact: bool = False) -> WireChain:
     """Build wire ``name`` as a child chain of ``parent``: a stiff, contact-free exit piece of ``exit_length``
-    from ``exit_pos`` along +x (inside the housing's back shell), then the wire hanging down from its end."""
+    from ``exit_pos`` along +x (inside the housing's back shell), then the wire hanging down from its end.
+
+    ``rigidity`` is the bending stiffness EI [N·m²]; every joint gets EI / ``model.segment_length``, so
+    shorter segments (the ``high`` preset) model the same wire, not a floppier one. The short segments by the
+    connector get the same joint stiffness, which makes the wire there a little more pliant than a rod, as a
+    wire leaving a strain relief is.
+    """
     rest = length - exit_length - sum(EXIT_LENGTHS)
     n = max(2, int(round(rest / model.segment_length)))
     lengths = [exit_length, *EXIT_LENGTHS, *[rest / n] * n]
@@ -61,7 +68,7 @@ def add_wire(parent: mujoco.MjsBody, name: str, branch: str, index: int, exit_po
     body, pos, quat = parent, np.asarray(exit_pos, dtype=float), np.array([1.0, 0.0, 0.0, 0.0])
     for k, seg in enumerate(lengths):
         body = body.add_body(name=f"{name}/s{k}", pos=pos, quat=quat)
-        stiffness = EXIT_STIFFNESS if k == 0 else model.bend_stiffness * stiffness_scale
+        stiffness = EXIT_STIFFNESS if k == 0 else rigidity * stiffness_scale / model.segment_length
         joint = body.add_joint(name=f"{name}/j{k}", type=mujoco.mjtJoint.mjJNT_BALL, stiffness=[stiffness, 0, 0],
                                damping=[model.damping, 0, 0], armature=1e-6)
         contact = {"contype": WIRE_COLLISION, "conaffinity": affinity} if k > 0 else {"contype": 0, "conaffinity": 0}

@@ -69,7 +69,7 @@ def clear_blackboard() -> None:
 
 def run(
     spec: Spec | str | Path,
-    backend: Backend | str = "dryrun",
+    backend: Backend | str = "sim",
     seed: int | None = None,
     rate: float = 50.0,
     max_time: float | None = None,

@@ -32,7 +32,7 @@ def create_backend(name: str, spec: Spec, seed: int | None = None, faults: Locat
     if name == "sim":
         try:
             from tactree.sim.backend import SimBackend
-        except ImportError as exc:
+        except Exception as exc:  # MuJoCo missing, or its GL backend (MUJOCO_GL) unusable
             raise BackendError(f"backend `sim` needs MuJoCo: {exc}") from exc
         from tactree.sim.faults import SimFaults
 

@@ -192,7 +192,7 @@ def run(
     sensor_rate: Annotated[float, typer.Option("--sensor-rate", help="log the sensors this often [Hz] (at most once a tick)", min=0.01)] = 50.0,
     faults: Annotated[Path | None, typer.Option("--faults", help="YAML file of faults/uncertainty (replaces the spec's `faults:`)")] = None,
     video: Annotated[Path | None, typer.Option("--video", help="record the simulated run to this MP4 file (headless)")] = None,
-    video_camera: Annotated[str, typer.Option("--video-camera", help="overview (fixed) | follow (tracks the routing arm)")] = "overview",
+    video_camera: Annotated[str, typer.Option("--video-camera", help="overview (fixed) | follow (looks at the routing arm) | depth (the board camera)")] = "overview",
     viewer: Annotated[bool, typer.Option("--viewer", help="open MuJoCo's interactive viewer (needs a display)")] = False,
 ) -> None:
     """Run a spec to its end; exit 0 on SUCCESS, 1 on FAILURE, 2 on an invalid spec."""
@@ -233,7 +233,7 @@ def run(
     out.print(line)
     if result.failure is not None:
         out.print(result.failure.format(), markup=False)
-    for warning in result.warnings:
+    for warning in [*result.warnings, *getattr(world.backend, "warnings", [])]:
         err.print(f"warning: {warning}", markup=False)
     if log_path is not None:
         out.print(f"log: {log_path}", markup=False)

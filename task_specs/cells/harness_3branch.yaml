@@ -32,8 +32,9 @@ branches:
     wire_length: 0.45
     warehouse: {xyz: [-0.60, -0.10, 0.20], rpy: [0, 0, 0]}
 
-# Snap-fit holders (§3.3.4): pose = the locked connector's centre; seat_depth =
-# travel from the tab entry to locked; tab_force = force bending one tab 3 mm.
+# Snap-fit holders (§3.3.4): pose = the locked connector's centre (insertion
+# along the holder's −z); seat_depth = how far above its locked pose the
+# insertion starts (above the tabs); tab_force = force bending one tab 3 mm.
 # Tab forces are set so the simulated insertion peaks sit where the thesis
 # puts them: LU11 ≈ 10 N (measured, §3.4.1), MO6 ≈ 12 N (FEA: 15 N from
 # 10.6 N tabs, Eq. 3.3–3.4; our 32° ramps need 8 N tabs for it), all below

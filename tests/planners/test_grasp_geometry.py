@@ -102,7 +102,7 @@ def test_planner_node_fails_when_the_planner_refuses(write_spec):
           wires: 3
           out: z
     """)
-    result = tactree.run(path)
+    result = tactree.run(path, backend="dryrun")
     assert result.status == "FAILURE"
     assert result.failure.node == "Grasp height"
     assert result.failure.reason == "ValueError: branch `LU10` has 2 wires, cannot grasp 3"

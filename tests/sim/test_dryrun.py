@@ -341,7 +341,7 @@ def test_a_spec_with_a_bad_faults_block_is_reported_at_its_position(write_spec):
     """)
     spec = tactree.load(path)
     with pytest.raises(tactree.SpecError) as info:
-        tactree.run(spec)
+        tactree.run(spec, backend="dryrun")
     (diag,) = info.value.diagnostics
     assert (diag.loc.line, diag.loc.col) == (5, 3)
     assert "unknown field `comands`" in diag.message

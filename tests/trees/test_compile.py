@@ -110,8 +110,8 @@ def test_the_comparison_sees_a_different_param(write_spec):
 
 
 def test_both_dialects_run_identically_on_dryrun():
-    a = tactree.run(FIXTURES / "fig3_14.yaml")
-    b = tactree.run(FIXTURES / "fig3_14_explicit.yaml")
+    a = tactree.run(FIXTURES / "fig3_14.yaml", backend="dryrun")
+    b = tactree.run(FIXTURES / "fig3_14_explicit.yaml", backend="dryrun")
     assert a.status == b.status == "SUCCESS"
     assert (a.ticks, a.sim_time) == (b.ticks, b.sim_time)
 
@@ -185,7 +185,7 @@ def test_key_read_before_it_is_written_fails_the_reading_node(write_spec):
     assert planner.status == Status.INVALID
     assert root.status == Status.FAILURE
     assert backend.active_commands() == []
-    result = tactree.run(path)
+    result = tactree.run(path, backend="dryrun")
     assert result.failure.node == "Grasp LU11 wires"
     assert result.failure.reason == "param `height`: blackboard key `$lu11_grasp_z` has not been written yet"
 
@@ -205,7 +205,7 @@ def test_invalid_value_from_the_blackboard_fails_the_node(write_spec):
               pick_from: LU11
               wires: $z
     """)
-    result = tactree.run(path)
+    result = tactree.run(path, backend="dryrun")
     assert result.status == "FAILURE"
     assert result.failure.node == "Grasp LU11 wires"
     assert result.failure.reason.startswith("param `wires` from the blackboard is invalid: ")

@@ -153,7 +153,7 @@ def test_terminal_view_draws_a_real_run_to_its_final_statuses(write_spec) -> Non
     buffer = io.StringIO()
     console = Console(file=buffer, force_terminal=True, width=120, color_system="truecolor")
     frames = Frames()
-    result = tactree.run(write_spec(SPEC), observers=[TerminalView(console, refresh_hz=1000.0), frames])
+    result = tactree.run(write_spec(SPEC), backend="dryrun", observers=[TerminalView(console, refresh_hz=1000.0), frames])
     assert result.status == "FAILURE"
     output = ANSI.sub("", buffer.getvalue())
     assert output.strip(), "the view drew something"

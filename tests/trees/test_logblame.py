@@ -90,7 +90,7 @@ def logged(tmp: Path, name: str, text: str) -> tuple[tactree.RunResult, RunRecor
     spec = tmp / f"{name}.yaml"
     spec.write_text(textwrap.dedent(text).lstrip("\n"), encoding="utf-8")
     log = tmp / f"{name}.mcap"
-    result = tactree.run(spec, log=log)
+    result = tactree.run(spec, backend="dryrun", log=log)
     return result, read_log(log)
 
 
@@ -103,7 +103,7 @@ def failed(tmp_path_factory) -> tuple[tactree.RunResult, RunRecord]:
 def demo_log(tmp_path_factory) -> tuple[tactree.RunResult, Path, RunRecord]:
     """The shipped demo (SUCCESS), logged with short chunks so that a cut copy keeps some of them."""
     log = tmp_path_factory.mktemp("demo") / "demo.mcap"
-    result = tactree.run(TASK_SPECS / "harness_demo.yaml", observers=[McapRunLog(log, flush_period=0.02)])
+    result = tactree.run(TASK_SPECS / "harness_demo.yaml", backend="dryrun", observers=[McapRunLog(log, flush_period=0.02)])
     return result, log, read_log(log)
 
 

@@ -350,7 +350,7 @@ def test_observers_of_a_run_see_the_node_table_and_one_frame_per_tick(write_spec
     path = write_spec(PLANNED)
     spec = tactree.load(path)
     recorder = Recorder()
-    result = tactree.run(path, observers=[recorder])
+    result = tactree.run(path, backend="dryrun", observers=[recorder])
     assert recorder.info is not None and recorder.result is not None
     assert recorder.info.nodes == node_table(spec.tree)
     assert recorder.info.name == spec.name
@@ -383,7 +383,7 @@ def test_planner_result_is_seen_on_the_tick_after_it_started_however_fast_the_wo
     for name, submit in (("as scheduled", real_submit), ("quick worker", quick_submit)):
         monkeypatch.setattr(workers, "submit", submit)
         recorder = Recorder()
-        result = tactree.run(write_spec(PLANNED), observers=[recorder])
+        result = tactree.run(write_spec(PLANNED), backend="dryrun", observers=[recorder])
         planner = label_index(tactree.load(write_spec(PLANNED)))["Plan Z"]
         plan = [(f.tick, r[1]) for f in recorder.frames for r in f.changes.status if r[0] == planner and r[1] != "INVALID"]
         rows[name] = (plan[:2], result.ticks)

@@ -60,7 +60,7 @@ def record(tmp_path_factory) -> RunRecord:
     spec = tmp / "plotted.yaml"
     spec.write_text(textwrap.dedent(SPEC).lstrip("\n"), encoding="utf-8")
     log = tmp / "plotted.mcap"
-    result = tactree.run(spec, log=log)
+    result = tactree.run(spec, backend="dryrun", log=log)
     assert result.status == "FAILURE"
     return read_log(log)
 

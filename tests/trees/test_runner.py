@@ -431,7 +431,7 @@ def _outcome(result: RunResult) -> tuple:
 @pytest.mark.parametrize("spec_file", ["fig3_14_lu11.yaml", "harness_demo.yaml"])
 def test_runs_of_a_shipped_spec_are_identical(spec_file):
     spec = tactree.load(TASK_SPECS / spec_file)
-    outcomes = {_outcome(tactree.run(spec)) for _ in range(10)}
+    outcomes = {_outcome(tactree.run(spec, backend="dryrun")) for _ in range(10)}
     assert len(outcomes) == 1, f"{len(outcomes)} different outcomes: {sorted(o[1] for o in outcomes)} ticks"
 
 
@@ -447,7 +447,7 @@ def test_a_planner_takes_the_same_number_of_ticks_in_every_run(write_spec):
           out: lu11_grasp_z
     """)
     spec = tactree.load(path)
-    outcomes = {_outcome(tactree.run(spec)) for _ in range(10)}
+    outcomes = {_outcome(tactree.run(spec, backend="dryrun")) for _ in range(10)}
     assert len(outcomes) == 1, f"ticks per run: {sorted(o[1] for o in outcomes)}"
 
 
@@ -462,18 +462,18 @@ def test_failing_runs_are_identical_including_the_blame(write_spec):
           name: Place LU11 connector
           connector: LU11
     """)
-    first, second = tactree.run(path), tactree.run(path)
+    first, second = tactree.run(path, backend="dryrun"), tactree.run(path, backend="dryrun")
     assert first.status == "FAILURE"
     assert _outcome(first) == _outcome(second)
     assert first.failure.to_json() == second.failure.to_json()
 
 
 def test_to_json_has_the_documented_keys(write_spec):
-    ok = tactree.run(TASK_SPECS / "fig3_14_lu11.yaml").to_json()
+    ok = tactree.run(TASK_SPECS / "fig3_14_lu11.yaml", backend="dryrun").to_json()
     assert {"status", "sim_time", "wall_time", "ticks", "failure"} <= set(ok)
     assert ok["status"] == "SUCCESS" and ok["failure"] is None
     assert ok["ticks"] > 0 and ok["sim_time"] > 0 and ok["wall_time"] >= 0
-    failed = tactree.run(write_spec(LONG_MOVE), max_time=0.2).to_json()
+    failed = tactree.run(write_spec(LONG_MOVE), backend="dryrun", max_time=0.2).to_json()
     assert failed["status"] == "FAILURE"
     assert failed["failure"]["reason"] == "run time limit of 0.2 s reached"
     assert failed["commands_left_after_halt"] == 0
