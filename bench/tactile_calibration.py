@@ -90,7 +90,7 @@ class Insertion:
     indicator_max: float
     """Largest ‖I_c‖ while the part was held [mm]."""
     trace: list[tuple[float, float, float, float]]
-    """(time, wrist force [N], indicator [mm], TCP height [m]) over the insertion."""
+    """(time, wrist force [N], indicator [mm], TCP height [m]) over the insertion (the skill's guarded move)."""
 
 
 def insertion(branch: str, seed: int) -> Insertion:
@@ -107,20 +107,15 @@ def insertion(branch: str, seed: int) -> Insertion:
         path.write_text(spec_text, encoding="utf-8")
         spec = tactree.load(path)
     b = SimBackend(cell, seed=seed)
-    holder_z = cell.holder_for(branch).pose.xyz[2]
-    held = cell.connector(branch).width + 0.001
     trace: list[tuple[float, float, float, float]] = []
     rest: list[np.ndarray] = []
 
     def watch(be: SimBackend) -> None:
         tcp = be.arms["left"].pose().p_world
-        conn_z = be.truth.connector_pose(branch)[0][2]
-        if conn_z - holder_z > 0.03 or be.grippers["left"].width() > held:
-            return  # not yet at the holder, or let go
+        if not any(c.device == "left" and c.kind == "move_linear" for c in be.active_commands()):
+            return  # only the insertion itself: the skill's guarded move along the holder's axis
         taxels = be.grippers["left"].tactile()
-        if taxels.sum() < 0.5:
-            return  # the fingers are opening: the pad no longer holds the part
-        if not rest:
+        if not rest:  # the skill's own rest position: the held pad just before the insertion
             rest.append(centroid(taxels))
         trace.append((be.clock.now(), be.arms["left"].wrench().force_norm, indicator_norm(taxels, rest[0]) * 1e3, tcp[2]))
 
@@ -179,7 +174,7 @@ def main() -> None:
         axes[1].set_ylabel("‖I_c‖ [mm]")
         axes[2].plot(t - t[0], (z - z[0]) * 1e3)
         axes[2].set_ylabel("TCP travel [mm]")
-        axes[2].set_xlabel("time from reaching the holder [s]")
+        axes[2].set_xlabel("time from the start of the insertion [s]")
         fig.suptitle("Simulated LU11 insertion (cf. thesis Figs. 3.12–3.13)")
         fig.tight_layout()
         args.plot.parent.mkdir(parents=True, exist_ok=True)
