@@ -42,6 +42,7 @@ def _route_mujoco_warnings() -> None:
     if mujoco.get_mju_user_warning() is None:
         mujoco.set_mju_user_warning(lambda text: _log.warning("MuJoCo: %s", text))
 
+
 SETTLE_TIME = 1.0
 """Physics time the wires get to settle before the run's clock starts [s]."""
 
@@ -66,8 +67,9 @@ class SimBackend:
         _route_mujoco_warnings()
         self.cell = cell
         self.seed = 0 if seed is None else int(seed)
+        self._entropy = self.seed % 2**64  # numpy seeds are non-negative; any integer --seed works
         self.faults = faults or cell.faults or SimFaults()
-        self.sample = sample_faults(self.faults, cell, np.random.default_rng([self.seed, 0]))
+        self.sample = sample_faults(self.faults, cell, np.random.default_rng([self._entropy, 0]))
         self.scene: CellScene = build_scene(cell, self.sample)
         self.model = self.scene.model
         self.data = mujoco.MjData(self.model)
@@ -120,7 +122,7 @@ class SimBackend:
     def noise(self, stream: str) -> np.random.Generator:
         """A generator for sensor ``stream`` at the current physics step (same seed, stream and step → same draws)."""
         key = int.from_bytes(stream.encode()[:16].ljust(16, b"\0"), "little")
-        return np.random.default_rng([self.seed, key, self._step_count])
+        return np.random.default_rng([self._entropy, key, self._step_count])
 
     def _issue(self, cmd: Command) -> Command:
         if self.failure is not None:
@@ -133,6 +135,7 @@ class SimBackend:
         n = max(1, int(round(dt / self.model.opt.timestep)))
         h = self.model.opt.timestep
         unstable = self.data.warning[mujoco.mjtWarning.mjWARN_BADQACC].number
+        t_end = self.data.time + n * h
         for _ in range(n):
             t = self.data.time
             for arm in self.arms.values():
@@ -142,6 +145,7 @@ class SimBackend:
             mujoco.mj_step(self.model, self.data)
             self._step_count += 1
         if self.data.warning[mujoco.mjtWarning.mjWARN_BADQACC].number > unstable:
+            self.data.time = t_end  # the reset zeroed it; run time must not run backwards
             self._diverged(f"the physics diverged at t = {self.clock.now():.3f} s (MuJoCo reset the world); try `sim.fidelity: high`")
         t = self.data.time
         for device in (*self.arms.values(), *self.grippers.values(), *self.tools.values()):

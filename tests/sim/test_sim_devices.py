@@ -87,3 +87,18 @@ def test_halting_everything_leaves_no_command_running_and_the_arm_still(make_bac
     held = np.array(arm.pose().p_world)
     b.step(1.0)
     assert np.linalg.norm(np.array(arm.pose().p_world) - held) < 1e-3
+
+
+def test_a_diverged_simulation_fails_every_command_and_keeps_its_clock(make_backend) -> None:
+    """MuJoCo resets a world whose accelerations blow up; the run must hear about it instead of going on in a reset world."""
+    b = make_backend()
+    arm = b.arms["left"]
+    move = arm.move_to(arm.pose().offset((0.05, 0.0, 0.0)), 0.1)
+    b.step(0.02)
+    before = b.clock.now()
+    tip = b.model.body(b.scene.wires[0].bodies[-1]).id
+    b.data.xfrc_applied[tip] = [1e12, 0.0, 0.0, 0.0, 0.0, 0.0]
+    b.step(0.02)
+    assert move.status is CommandStatus.FAILED and "diverged" in move.reason
+    assert b.clock.now() > before
+    assert arm.move_to(arm.pose(), 0.1).status is CommandStatus.FAILED  # nothing new runs in a reset world
