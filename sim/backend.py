@@ -26,6 +26,7 @@ from tactree.backend import Command, CommandStatus
 from tactree.errors import BackendError
 from tactree.sim.arm import SimArm
 from tactree.sim.cell_description import Cell
+from tactree.sim.command_ledger import CommandLedger
 from tactree.sim.devices import DepthCamera, SimGripper, TapingGun
 from tactree.sim.faults import SimFaults, sample_faults
 from tactree.sim.finger_sensors import TaxelArray, TimeOfFlight
@@ -58,7 +59,7 @@ class _Clock:
         return float(self.data.time) - self.start
 
 
-class SimBackend:
+class SimBackend(CommandLedger):
     """The simulated harness cell; see the module docstring."""
 
     name = "sim"
@@ -148,7 +149,7 @@ class SimBackend:
             self.data.time = t_end  # the reset zeroed it; run time must not run backwards
             self._diverged(f"the physics diverged at t = {self.clock.now():.3f} s (MuJoCo reset the world); try `sim.fidelity: high`")
         t = self.data.time
-        for device in (*self.arms.values(), *self.grippers.values(), *self.tools.values()):
+        for device in self._devices():
             device.update(t)
         for observer in list(self._observers):
             try:
@@ -173,15 +174,8 @@ class SimBackend:
         """Call ``observer(backend)`` after every tick (video recorders, the interactive viewer)."""
         self._observers.append(observer)
 
-    def active_commands(self) -> list[Command]:
-        self._issued = [c for c in self._issued if not c.done]
-        return list(self._issued)
-
-    def stop_all(self) -> None:
-        for device in (*self.arms.values(), *self.grippers.values(), *self.tools.values()):
-            device.stop()
-        for cmd in self._issued:
-            cmd.cancel()
+    def _devices(self) -> tuple[SimArm | SimGripper | TapingGun, ...]:
+        return (*self.arms.values(), *self.grippers.values(), *self.tools.values())
 
     def close(self) -> None:
         self.stop_all()

@@ -20,6 +20,7 @@ from pydantic import BaseModel, ConfigDict, Field
 from tactree.backend import Command, CommandStatus, Pose, Wrench
 from tactree.perception.tactile_indicator import TAXEL_COLS, TAXEL_ROWS, taxel_coordinates
 from tactree.sim.cell_description import Cell
+from tactree.sim.command_ledger import CommandLedger
 from tactree.trees.units import Duration, Force, Length
 
 __all__ = ["DryrunFaults", "DryrunBackend"]
@@ -241,7 +242,7 @@ class DryrunCamera:
 
 
 @dataclass
-class DryrunBackend:
+class DryrunBackend(CommandLedger):
     """The kinematic world; see the module docstring."""
 
     cell: Cell
@@ -295,18 +296,11 @@ class DryrunBackend:
 
     def step(self, dt: float) -> None:
         self.clock.t += dt
-        for device in (*self.arms.values(), *self.grippers.values(), *self.tools.values()):
+        for device in self._devices():
             device.step(dt)
 
-    def active_commands(self) -> list[Command]:
-        self._issued = [c for c in self._issued if not c.done]
-        return list(self._issued)
-
-    def stop_all(self) -> None:
-        for device in (*self.arms.values(), *self.grippers.values(), *self.tools.values()):
-            device.stop()
-        for cmd in self._issued:
-            cmd.cancel()
+    def _devices(self) -> tuple[DryrunArm | DryrunGripper | DryrunTool, ...]:
+        return (*self.arms.values(), *self.grippers.values(), *self.tools.values())
 
     def close(self) -> None:
         self.stop_all()
