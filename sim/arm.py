@@ -80,10 +80,10 @@ class SimArm:
     """Arm ``parts.name`` of a :class:`~tactree.sim.backend.SimBackend`."""
 
     def __init__(self, parts: ArmParts, model: mujoco.MjModel, data: mujoco.MjData, issue: Callable[[Command], Command],
-                 now: Callable[[], float], noise: Callable[[str], np.random.Generator], bias: np.ndarray, noise_sigma: float) -> None:
+                 noise: Callable[[str], np.random.Generator], bias: np.ndarray, noise_sigma: float) -> None:
         self.name = parts.name
         self.model, self.data = model, data
-        self._issue, self._now, self._noise = issue, now, noise
+        self._issue, self._noise = issue, noise
         self.ik = ArmIK(parts.base_pos, parts.base_quat, parts.tcp_pos, np.array([1.0, 0, 0, 0]))
         joints = [model.joint(f"{self.name}/j{k}") for k in range(1, 7)]
         self._qadr = np.array([j.qposadr[0] for j in joints])
@@ -173,7 +173,7 @@ class SimArm:
             worst = float(np.max(dq_ds / self._qd_max[None, :]))
             speed = min(speed, 1.0 / worst) if worst > 0 else speed
         duration = _duration(s_total, speed, CARTESIAN_ACCEL) if s_total > 0 else 0.0
-        self._motion = _Motion(cmd, plan, duration, speed, self._now(), guarded, p_goal)
+        self._motion = _Motion(cmd, plan, duration, speed, float(self.data.time), guarded, p_goal)
         return cmd
 
     def control(self, t: float) -> None:
@@ -184,7 +184,11 @@ class SimArm:
         elapsed = t - m.start
         s_total = float(m.plan.s[-1])
         s = _profile(s_total, m.speed, CARTESIAN_ACCEL, min(elapsed, m.duration)) if s_total > 0 else 0.0
-        q = np.array([np.interp(s, m.plan.s, m.plan.q[:, k]) for k in range(6)])
+        # Linear interpolation of all six joints at once between the two waypoints around s.
+        i = int(np.clip(np.searchsorted(m.plan.s, s, side="right"), 1, len(m.plan.s) - 1))
+        s0, s1 = m.plan.s[i - 1], m.plan.s[i]
+        frac = min(max((s - s0) / (s1 - s0), 0.0), 1.0) if s1 > s0 else 1.0
+        q = m.plan.q[i - 1] + frac * (m.plan.q[i] - m.plan.q[i - 1])
         self._setpoint = q
         self.data.ctrl[self._act] = q
 

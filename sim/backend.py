@@ -84,8 +84,7 @@ class SimBackend(CommandLedger):
         """Why the world can no longer be trusted (the physics diverged), or ``None``."""
         f = self.faults
         self.arms: dict[str, SimArm] = {
-            name: SimArm(parts, self.model, self.data, self._issue, lambda: self.data.time, self.noise, self.sample.ft_bias.get(name, np.zeros(3)),
-                         f.ft_noise)
+            name: SimArm(parts, self.model, self.data, self._issue, self.noise, self.sample.ft_bias.get(name, np.zeros(3)), f.ft_noise)
             for name, parts in self.scene.arms.items()
         }
         self.grippers: dict[str, SimGripper] = {}
@@ -192,6 +191,7 @@ def record_video(backend: SimBackend, path: Path, camera: str = "overview", fps:
     """Record the run to ``path`` (MP4) from ``camera`` as the backend steps."""
     from tactree.sim.video import VideoRecorder
 
-    if camera not in ("overview", "follow", "depth"):
-        raise BackendError(f"unknown video camera `{camera}`; choose overview, follow or depth")
+    cameras = [backend.model.camera(i).name for i in range(backend.model.ncam)]
+    if camera not in cameras:
+        raise BackendError(f"unknown video camera `{camera}`; choose {', '.join(cameras)}")
     backend.add_step_observer(VideoRecorder(backend.model, path, camera, fps))

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import abc
 from collections.abc import Iterable
 from typing import Protocol
 
@@ -14,14 +15,14 @@ class _Stoppable(Protocol):
     def stop(self) -> None: ...
 
 
-class CommandLedger:
+class CommandLedger(abc.ABC):
     """Mixin for a backend: ``_issued`` commands, ``active_commands`` and ``stop_all`` over :meth:`_devices`."""
 
     _issued: list[Command]
 
+    @abc.abstractmethod
     def _devices(self) -> Iterable[_Stoppable]:
         """Every device that can be moving: arms, grippers, tools."""
-        raise NotImplementedError
 
     def active_commands(self) -> list[Command]:
         self._issued = [c for c in self._issued if not c.done]

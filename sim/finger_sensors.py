@@ -68,10 +68,9 @@ class TaxelArray:
         pad_pos = data.geom_xpos[self.pad]
         pad_rot = data.geom_xmat[self.pad].reshape(3, 3)
         groups: dict[int, tuple[list[np.ndarray], float, np.ndarray]] = {}
-        for i in range(data.ncon):
+        on_pad = np.flatnonzero((data.contact.geom1 == self.pad) | (data.contact.geom2 == self.pad))
+        for i in on_pad:
             c = data.contact[i]
-            if c.geom1 != self.pad and c.geom2 != self.pad:
-                continue
             mujoco.mj_contactForce(self.model, data, i, self._force)
             f_world = c.frame.reshape(3, 3).T @ self._force[:3]  # force of geom1 on geom2
             other = c.geom2 if c.geom1 == self.pad else c.geom1
