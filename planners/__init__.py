@@ -1,4 +1,8 @@
-"""Planners: nodes that compute in a worker and write their result to the blackboard."""
+"""Planners: nodes that compute in a worker and write their result to the blackboard.
+
+:mod:`tactree.planners.timing` is motion planning of another kind, not a node: the TOPP-RA timing of the
+simulated arm's ``move_to`` lines.
+"""
 
 from __future__ import annotations
 

@@ -2,13 +2,23 @@
 
 ``move_to`` and ``move_linear`` plan a straight TCP line on the arm's
 kinematics-only model (:class:`~tactree.sim.ik.ArmIK`) when they are sent;
-an unreachable sample fails the command at once with the reason. The line is
-timed with a trapezoidal speed profile whose speed is lowered until no joint
-exceeds its speed limit, and the joint setpoints are interpolated every
-physics step. ``move_to`` succeeds once the TCP has settled within 1 mm of
-the target, or within 5 mm after half a second; further away it fails as
-held back by contact. ``move_linear`` is a guarded move and succeeds when
-its setpoint has travelled the whole way.
+an unreachable sample fails the command at once with the reason. The two are
+timed differently, and the joint setpoints are interpolated every physics
+step:
+
+* ``move_to`` (free motion) is timed by TOPP-RA
+  (:func:`~tactree.planners.timing.time_parameterise`): as fast as the joint
+  speed and acceleration limits allow, with the TCP no faster than the
+  requested speed and accelerating at most :data:`CARTESIAN_ACCEL`, as UR's
+  ``movel`` takes a tool speed and acceleration. A timing TOPP-RA cannot find
+  fails the command with its reason. It succeeds once the TCP has settled
+  within 1 mm of the target, or within 5 mm after half a second; further away
+  it fails as held back by contact.
+* ``move_linear`` (the guarded move of insertions and slides) keeps a
+  trapezoidal profile at :data:`CARTESIAN_ACCEL` whose speed is lowered along
+  the whole line until no joint exceeds its speed limit, so it crosses the
+  contact at one constant speed; it succeeds when its setpoint has travelled
+  the whole way.
 
 The F/T sensor reads the wrench the tool receives from the world: the
 MuJoCo force/torque sensor at the flange minus the tool's own weight, tared
@@ -20,19 +30,25 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import Protocol
 
 import mujoco
 import numpy as np
 
 from tactree.backend import Command, CommandStatus, Pose, Wrench
+from tactree.planners.timing import TimingError, time_parameterise
 from tactree.sim.ik import ArmIK, LinePlan, Unreachable
 from tactree.sim.scene import ArmParts
 from tactree.sim.spatial import TOOL_DOWN, matrix_rpy, rpy_matrix
 
-__all__ = ["SimArm", "CARTESIAN_ACCEL"]
+__all__ = ["SimArm", "CARTESIAN_ACCEL", "JOINT_ACCEL_MAX"]
 
 CARTESIAN_ACCEL = 0.8
-"""TCP acceleration of the speed profile [m/s²]."""
+"""Largest TCP acceleration of a Cartesian move [m/s²] (UR's ``movel`` defaults to 1.2 m/s²)."""
+JOINT_ACCEL_MAX = (4.0,) * 6
+"""Joint acceleration limits of free motion [rad/s²]. A UR5e has no published acceleration limit, only torque
+limits; Universal Robots' MoveIt configuration (``ur_moveit_config``) sets 5 rad/s² on every joint as a
+conservative value for time parameterisation, and this is 80 % of that."""
 SETTLE_TOLERANCE = 1e-3
 """TCP distance to the target at which a ``move_to`` is done [m]."""
 SETTLE_TIMEOUT = 0.5
@@ -41,12 +57,22 @@ BLOCKED_DISTANCE = 5e-3
 """A TCP further than this from its target after settling was held back [m]."""
 
 
+class _Timing(Protocol):
+    """A motion's timing: its duration [s] and its joint setpoints [rad] at a time [s] since its start.
+
+    A TOPP-RA :class:`~tactree.planners.timing.Trajectory` for ``move_to``, a :class:`_ConstantSpeedLine` for ``move_linear``.
+    """
+
+    @property
+    def duration(self) -> float: ...
+
+    def at(self, t: float) -> np.ndarray: ...
+
+
 @dataclass
 class _Motion:
     command: Command
-    plan: LinePlan
-    duration: float
-    speed: float
+    timing: _Timing
     start: float
     guarded: bool
     target: np.ndarray
@@ -76,6 +102,34 @@ def _duration(s_total: float, v: float, a: float) -> float:
     return 2 * t_acc + (s_total - v * t_acc) / v
 
 
+class _ConstantSpeedLine:
+    """``move_linear``'s timing: one constant TCP speed along the whole line, ramped up and down at :data:`CARTESIAN_ACCEL`.
+
+    The speed is the requested one, lowered until no joint exceeds its speed limit anywhere on the line.
+    """
+
+    def __init__(self, plan: LinePlan, speed: float, qd_max: np.ndarray) -> None:
+        self.plan = plan
+        s_total = float(plan.s[-1])
+        if len(plan.s) > 1 and s_total > 0:
+            dq_ds = np.abs(np.diff(plan.q, axis=0)) / np.diff(plan.s)[:, None]
+            worst = float(np.max(dq_ds / qd_max[None, :]))
+            speed = min(speed, 1.0 / worst) if worst > 0 else speed
+        self.speed = speed
+        self.duration = _duration(s_total, speed, CARTESIAN_ACCEL) if s_total > 0 else 0.0
+
+    def at(self, t: float) -> np.ndarray:
+        """Joint setpoints [rad] ``t`` [s] after the start."""
+        plan = self.plan
+        s_total = float(plan.s[-1])
+        s = _profile(s_total, self.speed, CARTESIAN_ACCEL, min(t, self.duration)) if s_total > 0 else 0.0
+        # Linear interpolation of all six joints at once between the two waypoints around s.
+        i = int(np.clip(np.searchsorted(plan.s, s, side="right"), 1, len(plan.s) - 1))
+        s0, s1 = plan.s[i - 1], plan.s[i]
+        frac = min(max((s - s0) / (s1 - s0), 0.0), 1.0) if s1 > s0 else 1.0
+        return plan.q[i - 1] + frac * (plan.q[i] - plan.q[i - 1])
+
+
 class SimArm:
     """Arm ``parts.name`` of a :class:`~tactree.sim.backend.SimBackend`."""
 
@@ -96,6 +150,7 @@ class SimArm:
         self._bias = np.asarray(bias, dtype=float)
         self._noise_sigma = noise_sigma
         self._qd_max = np.asarray(self.ik.kin.qd_max)
+        self._qdd_max = np.asarray(JOINT_ACCEL_MAX)
         self._motion: _Motion | None = None
         self._setpoint = data.qpos[self._qadr].copy()
         self._tare_mass = 0.0
@@ -166,14 +221,17 @@ class SimArm:
         except Unreachable as exc:
             cmd.status, cmd.reason = CommandStatus.FAILED, f"{self.name} arm: {exc}"
             return cmd
-        s_total = float(plan.s[-1])
         speed = max(float(speed), 1e-4)
-        if len(plan.s) > 1 and s_total > 0:
-            dq_ds = np.abs(np.diff(plan.q, axis=0)) / np.diff(plan.s)[:, None]
-            worst = float(np.max(dq_ds / self._qd_max[None, :]))
-            speed = min(speed, 1.0 / worst) if worst > 0 else speed
-        duration = _duration(s_total, speed, CARTESIAN_ACCEL) if s_total > 0 else 0.0
-        self._motion = _Motion(cmd, plan, duration, speed, float(self.data.time), guarded, p_goal)
+        timing: _Timing
+        if guarded:
+            timing = _ConstantSpeedLine(plan, speed, self._qd_max)
+        else:
+            try:
+                timing = time_parameterise(plan.q, plan.s, self._qd_max, self._qdd_max, speed, CARTESIAN_ACCEL, float(self.model.opt.timestep))
+            except TimingError as exc:
+                cmd.status, cmd.reason = CommandStatus.FAILED, f"{self.name} arm: {exc}"
+                return cmd
+        self._motion = _Motion(cmd, timing, float(self.data.time), guarded, p_goal)
         return cmd
 
     def control(self, t: float) -> None:
@@ -181,14 +239,7 @@ class SimArm:
         m = self._motion
         if m is None or m.command.done:
             return
-        elapsed = t - m.start
-        s_total = float(m.plan.s[-1])
-        s = _profile(s_total, m.speed, CARTESIAN_ACCEL, min(elapsed, m.duration)) if s_total > 0 else 0.0
-        # Linear interpolation of all six joints at once between the two waypoints around s.
-        i = int(np.clip(np.searchsorted(m.plan.s, s, side="right"), 1, len(m.plan.s) - 1))
-        s0, s1 = m.plan.s[i - 1], m.plan.s[i]
-        frac = min(max((s - s0) / (s1 - s0), 0.0), 1.0) if s1 > s0 else 1.0
-        q = m.plan.q[i - 1] + frac * (m.plan.q[i] - m.plan.q[i - 1])
+        q = m.timing.at(t - m.start)
         self._setpoint = q
         self.data.ctrl[self._act] = q
 
@@ -200,7 +251,7 @@ class SimArm:
         if m.command.done:
             self._motion = None
             return
-        if t - m.start < m.duration - 1e-9:
+        if t - m.start < m.timing.duration - 1e-9:
             return
         if m.guarded:
             m.command.status = CommandStatus.SUCCEEDED
