@@ -13,6 +13,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Annotated, Literal
 
+import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
 from tactree import task_specs
@@ -82,6 +83,11 @@ class Holder(_Strict):
     insertion_axis: Annotated[list[float], Field(min_length=3, max_length=3)] = [0.0, 0.0, -1.0]
     seat_depth: Annotated[Length, Field(gt=0, description="how far above its locked pose the insertion starts")] = 0.008
     tab_force: Annotated[Force, Field(gt=0, le=100, description="force bending one snap-fit tab by its travel (Eq. 3.3)")] = 10.6
+
+    def axis(self) -> np.ndarray:
+        """Unit insertion direction in the world."""
+        axis = np.asarray(self.insertion_axis, dtype=float)
+        return axis / np.linalg.norm(axis)
 
 
 class Clip(_Strict):

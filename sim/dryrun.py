@@ -4,7 +4,9 @@ Commands complete after their nominal duration (distance / speed), sensors
 return nominal values, and faults can be scripted. One contact model is kept
 so insertion logic can be exercised: while the tool point is inside a
 holder's seat (within ``capture_radius`` of its axis), the sensorized
-finger's pressure pattern shifts in proportion to the depth reached. This is
+finger's pressure pattern shifts in proportion to the depth reached, and a
+connector pushed deep enough latches: lifting it pulls on the wrist like a
+spring (the pull test of PC). This is
 **not** evidence that a skill works on a real or simulated cell; the MuJoCo
 backend is.
 """
@@ -19,7 +21,7 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from tactree.backend import Command, CommandStatus, Pose, Wrench
 from tactree.perception.tactile_indicator import TAXEL_COLS, TAXEL_ROWS, taxel_coordinates
-from tactree.sim.cell_description import Cell
+from tactree.sim.cell_description import Cell, Holder
 from tactree.sim.command_ledger import CommandLedger
 from tactree.trees.units import Duration, Force, Length
 
@@ -96,7 +98,7 @@ class DryrunArm(_Device):
     def wrench(self) -> Wrench:
         overrides = self.world._active_signals("force", self.name)
         force = overrides[0].value if overrides and overrides[0].value is not None else self.world.faults.wrist_force.get(self.name, 0.0)
-        return Wrench((0.0, 0.0, -force))
+        return Wrench(tuple(np.array([0.0, 0.0, -force]) + self.world._latch_tension(self)))  # type: ignore[arg-type]
 
     def move_to(self, target: Pose, speed: float) -> Command:
         cmd = self._start("move_to", target=target.p_world)
@@ -255,11 +257,16 @@ class DryrunBackend(CommandLedger):
     """Fingertip proximity reading with a wire between the fingers [m]."""
     CAPTURE_RADIUS = 0.002
     """Lateral distance from a holder axis within which insertion engages [m]."""
+    LATCH_DEPTH = 0.003
+    """Seat depth past which the tabs hold the connector [m]."""
+    LATCH_STIFFNESS = 5000.0
+    """Tension per metre a latched connector is lifted (the pull test's spring) [N/m]."""
 
     def __post_init__(self) -> None:
         self.clock = _Clock()
         self._issued: list[Command] = []
         self._counts: dict[tuple[str, str], int] = {}
+        self._latched: dict[str, float] = {}
         left = DryrunArm(self, "left", Pose((-0.3, 0.0, 0.3)))
         right = DryrunArm(self, "right", Pose((0.3, 0.0, 0.3)))
         self.arms = {"left": left, "right": right}
@@ -282,17 +289,35 @@ class DryrunBackend(CommandLedger):
         return [f for f in self.faults.signals if f.signal == signal and f.device == device and f.start <= t < f.end]
 
     def _seat_depth_reached(self, arm: DryrunArm) -> float:
-        for holder in self.cell.holders.values():
+        """Depth the held connector reached inside a holder's seat [m] (0 outside every seat); deep enough latches it."""
+        for name, along, lateral, holder in self._holder_frames(arm):
+            if 0.0 < along and lateral <= self.CAPTURE_RADIUS:
+                depth = min(along, holder.seat_depth)
+                if depth >= self.LATCH_DEPTH:
+                    self._latched[name] = max(self._latched.get(name, 0.0), depth)
+                return depth
+        return 0.0
+
+    def _latch_tension(self, arm: DryrunArm) -> np.ndarray:
+        """Force on the arm's wrist from a latched connector lifted above the depth it latched at [N]."""
+        for name, along, lateral, holder in self._holder_frames(arm):
+            if name in self._latched and lateral <= self.CAPTURE_RADIUS:
+                lift = self._latched[name] - along
+                if lift > 0.0:
+                    return holder.axis() * self.LATCH_STIFFNESS * lift
+        return np.zeros(3)
+
+    def _holder_frames(self, arm: DryrunArm) -> list[tuple[str, float, float, Holder]]:
+        """Per holder: the held connector's distance past the seat entry along the axis, and across it [m]."""
+        out = []
+        for name, holder in self.cell.holders.items():
             p = arm._p - np.array([0.0, 0.0, self.cell.connector(holder.branch).grasp_height])
             seat = np.asarray(holder.pose.xyz) + np.asarray(self.faults.holder_offsets.get(holder.branch, (0, 0, 0)))
-            axis = np.asarray(holder.insertion_axis, dtype=float)
-            axis /= np.linalg.norm(axis)
+            axis = holder.axis()
             entry = seat - axis * holder.seat_depth
             along = float(np.dot(p - entry, axis))
-            lateral = float(np.linalg.norm((p - entry) - along * axis))
-            if 0.0 < along and lateral <= self.CAPTURE_RADIUS:
-                return min(along, holder.seat_depth)
-        return 0.0
+            out.append((name, along, float(np.linalg.norm((p - entry) - along * axis)), holder))
+        return out
 
     def step(self, dt: float) -> None:
         self.clock.t += dt

@@ -59,6 +59,9 @@ class SimFaults(_Strict):
     camera_noise: Annotated[LengthMM, Field(ge=0, le=0.05, description="depth noise")] = 0.0
     ft_bias: Annotated[Force, Field(ge=0, le=50, description="σ of a constant force bias per arm and axis")] = 0.0
     ft_noise: Annotated[Force, Field(ge=0, le=10, description="force noise per reading and axis")] = 0.0
+    shift: dict[str, Annotated[list[float], Field(min_length=3, max_length=3)]] = Field(
+        default_factory=dict, description="aimed offsets added to the draw: holder, clip or branch name → [x mm, y mm, yaw deg]")
+    """A fault aimed at one body (``holder_LU11: [4, 0, 0]`` moves that holder 4 mm along x), for tests and what-ifs."""
 
 
 @dataclass(frozen=True)
@@ -89,12 +92,23 @@ def _multiplier(rng: np.random.Generator, sigma: float) -> float:
 
 
 def sample_faults(faults: SimFaults, cell: Cell, rng: np.random.Generator) -> FaultSample:
-    """Draw every random quantity of ``faults`` for ``cell`` in a fixed order (so a seed fixes the draw)."""
+    """Draw every random quantity of ``faults`` for ``cell`` in a fixed order (so a seed fixes the draw).
+
+    Raises ``ValueError`` when ``shift`` names a body the cell does not have.
+    """
     offsets: dict[str, tuple[np.ndarray, float]] = {}
-    for prefix, names, error in (("branch", cell.branches, faults.branch_pose), ("clip", cell.clips, faults.clip_pose),
-                                 ("holder", cell.holders, faults.holder_pose)):
+    groups = (("branch", cell.branches, faults.branch_pose), ("clip", cell.clips, faults.clip_pose),
+              ("holder", cell.holders, faults.holder_pose))
+    for prefix, names, error in groups:
         for name in sorted(names):
             offsets[f"{prefix}:{name}"] = _pose_offset(rng, error)
+    for name, (dx, dy, dyaw) in faults.shift.items():
+        key = next((f"{prefix}:{name}" for prefix, names, _ in groups if name in names), None)
+        if key is None:
+            known = sorted({*cell.branches, *cell.clips, *cell.holders})
+            raise ValueError(f"faults.shift: the cell has no holder, clip or branch `{name}` (known: {', '.join(known)})")
+        xy, yaw = offsets[key]
+        offsets[key] = (xy + np.array([dx * 1e-3, dy * 1e-3, 0.0]), yaw + np.radians(dyaw))
     stiffness = {b: _multiplier(rng, faults.wire_stiffness) for b in sorted(cell.branches)}
     friction = {b: _multiplier(rng, faults.wire_friction) for b in sorted(cell.branches)}
     dead = tuple(sorted(int(i) for i in rng.choice(TAXELS, size=faults.dead_taxels, replace=False))) if faults.dead_taxels else ()

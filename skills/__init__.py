@@ -8,6 +8,7 @@ __all__ = ["register", "BUILTIN_SKILL_MODULES"]
 
 BUILTIN_SKILL_MODULES = (
     "place_connector",
+    "insert_connector",
     "grasp_wires",
     "separate",
     "route",

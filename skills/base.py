@@ -130,6 +130,10 @@ class SkillBehaviour(py_trees.behaviour.Behaviour):
         return Status.RUNNING
 
     def terminate(self, new_status: Status) -> None:
+        if new_status == Status.INVALID and self.status != Status.RUNNING:
+            # A late reset of a skill that already ended (a parent invalidating its finished children): it stopped
+            # its devices when it ended, and stopping them again would cancel whatever a later skill now runs on them.
+            return
         for command in self._started:
             command.cancel()
         self._started = []

@@ -6,34 +6,48 @@ the tactile indicator ‖I_c‖ (Eq. 3.1–3.2) is watched. The rest position
 (x_c0, y_c0) of Eq. 3.1 is the centroid of the loaded pad once the connector
 is held and before it touches the holder. Passing ``indicator_threshold``
 means the snap-fit tabs gave way and the connector bottomed in its seat
-(0.20 mm LU11, 0.25 mm LU10, 0.30 mm MO6 in §3.4.1).
-Reaching ``max_travel`` first, or a wrist force at the slip limit (≈ 28 N,
-Fig. 3.4), fails the skill with the values seen.
+(0.20 mm LU11, 0.25 mm LU10, 0.30 mm MO6 in §3.4.1), and a short pull
+test then proves the tabs latched (:mod:`tactree.skills.insertion`).
+Reaching ``max_travel`` first, a wrist force at the slip limit (≈ 28 N,
+Fig. 3.4) or a connector that comes up freely fails the skill with the
+values seen, the connector still in the gripper, so a recovery
+(``insert_connector`` with a search pattern) can go on from there.
 """
 
 from __future__ import annotations
 
 from typing import Annotated
 
-import numpy as np
 from pydantic import Field
 
 from tactree.backend import Pose
-from tactree.perception.tactile_indicator import centroid, indicator_norm
 from tactree.skills.base import Program, SkillBehaviour, skill
 from tactree.skills.common import ArmName, GripForce, MotionParams, approach, retreat, set_gripper
+from tactree.skills.insertion import InsertionLimits, insert_at, insertion_frames
 from tactree.trees.refs import BranchName
 from tactree.trees.units import Force, Length, LengthMM, Velocity
 
 __all__ = ["PlaceConnector", "PlaceConnectorParams"]
 
 
-class PlaceConnectorParams(MotionParams):
+class InsertionParams(MotionParams):
+    """How one insertion is pushed and judged (shared by PC and its search recovery)."""
+
     connector: BranchName = Field(description="branch whose connector is placed (cell branch name)")
     vel_max: Annotated[Velocity, Field(ge=-0.1, le=0.1, description="insertion speed; the sign is ignored (Fig. 3.14 writes −0.01)")] = 0.01
     indicator_threshold: Annotated[LengthMM, Field(gt=0, le=5e-3, description="‖I_c‖ that signals locking (bare numbers in mm)")] = 0.2e-3
     max_travel: Annotated[Length, Field(gt=0, le=0.05, description="insertion travel limit")] = 0.02
     slip_force: Annotated[Force, Field(gt=0, description="wrist force that aborts the insertion (slip, Fig. 3.4)")] = 28.0
+    pull_test: Annotated[Length, Field(ge=0, le=0.01, description="lift of the pull test that proves the tabs latched (0: none)")] = 3e-3
+    pull_force: Annotated[Force, Field(gt=0, le=28, description="tension during the pull test that proves latching")] = 3.0
+    arm: ArmName = "left"
+
+    def limits(self) -> InsertionLimits:
+        return InsertionLimits(abs(self.vel_max) or 0.01, self.indicator_threshold, self.max_travel, self.slip_force,
+                               self.pull_test, self.pull_force)
+
+
+class PlaceConnectorParams(InsertionParams):
     grip_force: GripForce = 20.0
     wire_lead: Annotated[Length, Field(ge=0, le=0.3, description="how far on the wires' side the carried branch comes in from, so they trail out behind it")] = 0.1
     arm: ArmName = "left"
@@ -63,10 +77,8 @@ class PlaceConnector(SkillBehaviour):
         yield from set_gripper(gripper, 0.0, force=p.grip_force)
         yield from retreat(arm, p.approach_height, p.speed)
 
-        axis = np.asarray(holder.insertion_axis, dtype=float)
-        axis /= np.linalg.norm(axis)
-        locked = holder.pose.pose().offset(tuple(-axis * conn.grasp_height))
-        start = locked.offset(tuple(-axis * holder.seat_depth))
+        axis = holder.axis()
+        locked, start = insertion_frames(holder.pose.pose(), axis, conn.grasp_height, holder.seat_depth)
         above = start.offset(tuple(-axis * p.approach_height))
         # Come in from the side the wires leave by (the housing's +x), so they trail out behind the
         # connector instead of being folded under it into the holder.
@@ -74,29 +86,7 @@ class PlaceConnector(SkillBehaviour):
         yield arm.move_to(Pose(above.offset(tuple(exit_side * p.wire_lead)).p_world, locked.rpy_world), p.speed)
         yield arm.move_to(above, p.speed)
         yield arm.move_to(start, p.speed)
-        yield self.sleep(0.2)  # let the carried branch stop swinging before the pad's rest position is taken
-        rest = centroid(gripper.tactile())
-
-        begin = np.asarray(arm.pose().p_world)
-        insertion = self.send(arm.move_linear(tuple(axis), abs(p.vel_max) or 0.01, p.max_travel))
-        peak = 0.0
-        while True:
-            travel = float(np.linalg.norm(np.asarray(arm.pose().p_world) - begin))
-            value = indicator_norm(gripper.tactile(), rest)
-            peak = max(peak, value)
-            force = arm.wrench().force_norm
-            if value >= p.indicator_threshold:
-                insertion.cancel()
-                break
-            if force >= p.slip_force:
-                insertion.cancel()
-                self.fail(f"force {force:.1f} N reached the slip limit {p.slip_force:.1f} N after {travel * 1e3:.1f} mm")
-            if insertion.done:
-                self.fail(
-                    f"indicator {peak * 1e3:.2f} mm < {p.indicator_threshold * 1e3:.2f} mm "
-                    f"after {travel * 1e3:.1f} mm travel"
-                )
-            yield None
+        seen = yield from insert_at(self, arm, gripper, start, axis, p.limits())
         yield from set_gripper(gripper, 0.04)
         yield from retreat(arm, p.approach_height, p.speed)
-        return f"{p.connector} locked: indicator {value * 1e3:.2f} mm after {travel * 1e3:.1f} mm"
+        return f"{p.connector} locked: {seen}"

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Literal, TypeVar
+from typing import Any, Literal, TypeVar
 
 from pydantic import BaseModel
 
@@ -36,7 +36,9 @@ def create_backend(name: str, spec: Spec, seed: int | None = None, faults: Locat
             raise BackendError(f"backend `sim` needs MuJoCo: {exc}") from exc
         from tactree.sim.faults import SimFaults
 
-        return SimBackend(spec.cell, _checked(SimFaults, block), seed)
+        sim_faults = _checked(SimFaults, block)
+        _check_shift_targets(spec, sim_faults, block)
+        return SimBackend(spec.cell, sim_faults, seed)
     if name == "ros2":
         try:
             import rclpy  # noqa: F401
@@ -44,6 +46,20 @@ def create_backend(name: str, spec: Spec, seed: int | None = None, faults: Locat
             raise BackendError("backend `ros2` needs ROS 2 Jazzy's `rclpy`, which is not installed here") from exc
         raise BackendError("backend `ros2`: the ROS 2 mapping of the backend interface is not in this release yet")
     raise BackendError(f"unknown backend `{name}`; choose one of {', '.join(BACKENDS)}")
+
+
+def _check_shift_targets(spec: Spec, faults: Any, block: Located | None) -> None:
+    """``faults.shift`` may only name the cell's holders, clips and branches."""
+    if faults is None or block is None:
+        return
+    known = {*spec.cell.holders, *spec.cell.clips, *spec.cell.branches}
+    diags = Diagnostics()
+    shift = block.value.get("shift") if block.is_map else None
+    for name in faults.shift:
+        if name not in known:
+            where = shift.key_locs.get(name, shift.loc) if isinstance(shift, Located) else block.loc
+            diags.error(where, "faults.shift", f"the cell has no holder, clip or branch `{name}`")
+    diags.raise_if_any()
 
 
 def _checked(model: type[M], block: Located | None) -> M | None:

@@ -59,3 +59,25 @@ def test_a_skill_that_fails_stops_its_arm_too(write_spec) -> None:
     root.tick_once()
     root.stop(Status.FAILURE)
     assert root.untracked.status is CommandStatus.CANCELLED
+
+
+def test_a_finished_skill_reset_later_does_not_stop_the_next_skill_on_its_arm(write_spec) -> None:
+    """A selector's fallback uses the same arm as the child that failed; the failed child's decorator resets it
+    (INVALID) afterwards, and that late reset must not cancel the fallback's motion."""
+    spec = tactree.load(write_spec("""
+        tactree: 1
+        faults: {holder_offsets: {LU11: [0.005, 0.0, 0.0]}}
+        tree:
+          selector:
+            - skill: place_connector
+              name: Insert
+              connector: LU11
+              timeout: 30s
+            - skill: move_to
+              name: Fall back
+              clip: clip3
+              offset: [0.0, 0.0, 0.05]
+              timeout: 30s
+    """))
+    result = tactree.run(spec, backend="dryrun")
+    assert result.status == "SUCCESS", result.failure and result.failure.format()

@@ -1,0 +1,95 @@
+"""The guarded snap-fit insertion shared by PC and its search recovery (§3.3.3–3.3.4, §3.4.1–3.4.2).
+
+With the connector held above its holder, the arm pushes along the holder's
+insertion axis at constant speed while the tactile indicator ‖I_c‖ (Eq.
+3.1–3.2, rest taken once the held connector is still) is watched. The
+indicator rises when the housing meets resistance — the tabs giving way and
+the seat, but also a holder edge the housing landed on when the holder is
+not where the CAD says (the first failure mode of §3.4.2). So a rise alone
+does not prove locking: after a further ``OVERTRAVEL`` a short *pull test* follows, lifting the connector
+by ``pull_test`` while watching the wrist force along the axis. Latched
+tabs hold it and the tension (beyond the weight read while it hung free)
+grows past ``pull_force``; a housing lying on an edge comes up freely. Both numbers are reported in the reason either way.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from tactree.backend import Arm, Gripper, Pose
+from tactree.errors import SkillFailure
+from tactree.perception.tactile_indicator import centroid, indicator_norm
+from tactree.skills.base import Program, SkillBehaviour
+
+__all__ = ["InsertionLimits", "insert_at", "insertion_frames"]
+
+SETTLE = 0.2
+"""Wait before the pad's rest position is taken, so the carried branch stops swinging [s]."""
+OVERTRAVEL = 1.0e-3
+"""Push on past the indicator's rise so the tab hooks snap over the latch plate before the pull test [m]."""
+PULL_SPEED = 0.004
+"""Lift speed of the pull test [m/s]."""
+
+
+@dataclass(frozen=True)
+class InsertionLimits:
+    """What ends one insertion attempt (all SI)."""
+
+    speed: float
+    indicator_threshold: float
+    max_travel: float
+    slip_force: float
+    pull_test: float
+    pull_force: float
+
+
+def insertion_frames(holder_pose: Pose, axis: np.ndarray, grasp_height: float, seat_depth: float) -> tuple[Pose, Pose]:
+    """(TCP pose at the locked connector, TCP pose where the insertion starts) for a connector held ``grasp_height`` above its centre."""
+    locked = holder_pose.offset(tuple(-axis * grasp_height))
+    return locked, locked.offset(tuple(-axis * seat_depth))
+
+
+def insert_at(node: SkillBehaviour, arm: Arm, gripper: Gripper, start: Pose, axis: np.ndarray, limits: InsertionLimits) -> Program:
+    """From ``start`` (the arm already there), push along ``axis`` until the indicator rises, then pull-test.
+
+    Returns a sentence with the indicator, travel and pull force on success; raises
+    :class:`SkillFailure` with the values seen on each way of failing.
+    """
+    yield node.sleep(SETTLE)
+    rest = centroid(gripper.tactile())
+    free_pull = float(np.dot(arm.wrench().force, axis))
+    begin = np.asarray(arm.pose().p_world)
+    insertion = node.send(arm.move_linear(tuple(axis), limits.speed, limits.max_travel))
+    peak = value = travel = 0.0
+    while True:
+        travel = float(np.linalg.norm(np.asarray(arm.pose().p_world) - begin))
+        value = indicator_norm(gripper.tactile(), rest)
+        peak = max(peak, value)
+        force = arm.wrench().force_norm
+        if value >= limits.indicator_threshold:
+            insertion.cancel()
+            break
+        if force >= limits.slip_force:
+            insertion.cancel()
+            raise SkillFailure(f"force {force:.1f} N reached the slip limit {limits.slip_force:.1f} N after {travel * 1e3:.1f} mm")
+        if insertion.done:
+            raise SkillFailure(f"indicator {peak * 1e3:.2f} mm < {limits.indicator_threshold * 1e3:.2f} mm after {travel * 1e3:.1f} mm travel")
+        yield None
+    seen = f"indicator {value * 1e3:.2f} mm after {travel * 1e3:.1f} mm"
+    if limits.pull_test <= 0:
+        return seen
+    yield node.send(arm.move_linear(tuple(axis), PULL_SPEED, OVERTRAVEL))
+    yield node.sleep(0.1)
+    pull = node.send(arm.move_linear(tuple(-axis), PULL_SPEED, limits.pull_test))
+    held = 0.0
+    while True:
+        # tension: the held connector pulling the tool back along the insertion axis, beyond its free-hanging weight
+        held = max(held, float(np.dot(arm.wrench().force, axis)) - free_pull)
+        if held >= limits.pull_force:
+            pull.cancel()
+            return f"{seen}, latched: pull test {held:.1f} N"
+        if pull.done:
+            raise SkillFailure(f"not latched: pull test {held:.1f} N < {limits.pull_force:.1f} N over {limits.pull_test * 1e3:.1f} mm ({seen})")
+        yield None

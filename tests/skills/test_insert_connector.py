@@ -1,0 +1,78 @@
+"""Insertion with its pull test and the search recovery, on the real simulated cell (§3.4.1–3.4.2).
+
+A holder moved off its CAD pose is the first failure mode of §3.4.2: the housing lands on a tab, the
+indicator rises anyway, and only the pull test tells the connector did not latch. The recovery
+(`insert_connector`) must then find the seat with its search pattern; the ground truth checks both.
+"""
+
+from __future__ import annotations
+
+import textwrap
+from pathlib import Path
+
+import pytest
+
+import tactree
+from tactree.skills.insert_connector import search_offsets
+
+PLACE = """\
+tactree: 1
+name: place-lu11
+tree:
+  skill: place_connector
+  name: Place LU11
+  connector: LU11
+  indicator_threshold: 0.20
+"""
+
+WITH_RECOVERY = """\
+tactree: 1
+name: place-lu11-recovery
+tree:
+  selector:
+    - skill: place_connector
+      name: Place LU11
+      connector: LU11
+      indicator_threshold: 0.20
+    - skill: insert_connector
+      name: Search LU11
+      connector: LU11
+      indicator_threshold: 0.20
+"""
+
+
+def _run(tmp_path: Path, text: str, shift_mm: tuple[float, float]):
+    from tactree.sim.backend import SimBackend
+    from tactree.sim.faults import SimFaults
+
+    path = tmp_path / "spec.yaml"
+    path.write_text(textwrap.dedent(text), encoding="utf-8")
+    spec = tactree.load(path)
+    world = SimBackend(spec.cell, SimFaults(shift={"holder_LU11": [shift_mm[0], shift_mm[1], 0.0]}), seed=1)
+    result = tactree.run(spec, backend=world, seed=1)
+    return result, world.truth.connector_locked("LU11")
+
+
+def test_search_offsets_spiral_out_from_the_nominal_pose() -> None:
+    points = search_offsets(0.002, 2)
+    assert points[0] == (0.0, 0.0)
+    assert len(points) == 25 and len(set(points)) == 25
+    radii = [max(abs(u), abs(v)) for u, v in points]
+    assert radii == sorted(radii)  # ring by ring
+    assert points[1:5] == [(-0.002, 0.0), (0.0, -0.002), (0.0, 0.002), (0.002, 0.0)]  # nearest of the first ring first
+
+
+def test_a_moved_holder_fails_the_pull_test_without_recovery(tmp_path: Path) -> None:
+    result, locked = _run(tmp_path, PLACE, (0.0, 4.0))
+    assert result.status == "FAILURE"
+    assert result.failure is not None and result.failure.node == "Place LU11"
+    assert "not latched: pull test" in result.failure.reason, result.failure.reason
+    assert not locked
+
+
+@pytest.mark.parametrize("shift", [(0.0, 4.0), (0.0, 2.0)])
+def test_the_search_recovery_latches_a_connector_whose_holder_moved(tmp_path: Path, shift: tuple[float, float]) -> None:
+    result, locked = _run(tmp_path, WITH_RECOVERY, shift)
+    assert result.status == "SUCCESS", result.failure
+    assert locked
+    assert result.commands_left_after_halt == 0
