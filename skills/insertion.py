@@ -27,6 +27,10 @@ __all__ = ["InsertionLimits", "insert_at", "insertion_frames"]
 
 SETTLE = 0.2
 """Wait before the pad's rest position is taken, so the carried branch stops swinging [s]."""
+REST_FRAMES = 5
+"""Ticks of taxel frames averaged into the rest position."""
+DEBOUNCE = 0.06
+"""How long the indicator must stay above its threshold to count, so one noisy frame does not end the insertion [s]."""
 OVERTRAVEL = 1.0e-3
 """Push on past the indicator's rise so the tab hooks snap over the latch plate before the pull test [m]."""
 PULL_SPEED = 0.004
@@ -58,19 +62,28 @@ def insert_at(node: SkillBehaviour, arm: Arm, gripper: Gripper, start: Pose, axi
     :class:`SkillFailure` with the values seen on each way of failing.
     """
     yield node.sleep(SETTLE)
-    rest = centroid(gripper.tactile())
+    frames = []
+    for _ in range(REST_FRAMES):  # the rest position of Eq. 3.1, averaged so taxel noise does not bias it
+        frames.append(centroid(gripper.tactile()))
+        yield None
+    rest = np.mean(frames, axis=0)
     free_pull = float(np.dot(arm.wrench().force, axis))
     begin = np.asarray(arm.pose().p_world)
     insertion = node.send(arm.move_linear(tuple(axis), limits.speed, limits.max_travel))
     peak = value = travel = 0.0
+    above_since: float | None = None
     while True:
         travel = float(np.linalg.norm(np.asarray(arm.pose().p_world) - begin))
         value = indicator_norm(gripper.tactile(), rest)
-        peak = max(peak, value)
         force = arm.wrench().force_norm
         if value >= limits.indicator_threshold:
-            insertion.cancel()
-            break
+            above_since = node.ctx.now() if above_since is None else above_since
+            if node.ctx.now() - above_since >= DEBOUNCE - 1e-9:
+                insertion.cancel()
+                break
+        else:
+            above_since = None
+            peak = max(peak, value)
         if force >= limits.slip_force:
             insertion.cancel()
             raise SkillFailure(f"force {force:.1f} N reached the slip limit {limits.slip_force:.1f} N after {travel * 1e3:.1f} mm")
