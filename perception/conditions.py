@@ -1,86 +1,170 @@
 """Built-in conditions (guards) on perceived signals.
 
-Each condition reads the backend's sensors, compares with its threshold and
-returns a :class:`~tactree.registry.GuardResult` holding the value it saw, so
-a failure names itself and its value ("tactile_indicator_above: 0.05 mm <
-0.20 mm").
+Each condition reads the backend's sensors — through ``ctx.perception`` for the tactile
+indicator — compares the value with its threshold and returns a
+:class:`~tactree.registry.GuardResult` holding the value it saw, the threshold and its
+debounce and hysteresis settings, so a failure names itself and its value
+("tactile_indicator_above: indicator 0.05 mm < 0.20 mm"). Hysteresis and debounce work as
+:mod:`~tactree.perception.guard_state` describes; both default to 0 (the bare comparison),
+except the slip guards' debounce (``SLIP_DEBOUNCE``).
+
+``slip_detected`` / ``no_slip`` are one test read both ways (guard lists have no ``invert``,
+and a hold list wants "no slip"). A part sliding on the pad carries the pressure pattern with
+it, so the centroid of Eq. 3.2 travels millimetres in a fraction of a second; a tangential
+load at a steady grasp only shears the silicone, ≈ 0.014 mm/N (under 0.4 mm up to the 28 N
+slip of Fig. 3.4, and a pull that rises over seconds moves it far less within a window). In the
+simulated cell a whole insertion — carry, tab snap, pull test — moves it at most ≈ 0.3 mm within
+0.1 s, and a pull test's slide at ≈ 28 N by millimetres. So slip is the centroid moving at least
+``max_shift`` within ``window`` while the pad stays loaded (:meth:`~tactree.perception.tactile_indicator.ContactIndicator.travel`).
+A part lost altogether unloads the pad instead (no contact, no slip): ``grasped`` sees that.
 """
 
 from __future__ import annotations
 
-from typing import Annotated, Literal
+from dataclasses import dataclass
+from typing import Annotated, Literal, Protocol
 
 from pydantic import BaseModel, ConfigDict, Field
 
 from tactree.context import RunContext
-from tactree.perception.tactile_indicator import indicator_norm
+from tactree.perception.tactile_indicator import TRAIL_SPAN
 from tactree.registry import ConditionInfo, GuardResult
 from tactree.trees.telemetry import finger_topic, proximity_topic, tactile_topic, wrench_topic
-from tactree.trees.units import Force, LengthMM
+from tactree.trees.units import Duration, Force, LengthMM
 
 __all__ = ["CONDITIONS"]
 
 ArmName = Literal["left", "right"]
+SLIP_DEBOUNCE = 0.06
+"""Default debounce of ``slip_detected`` / ``no_slip`` [s]: a slide lasts a tenth of a second and more, while a
+contact that flickers for a frame or two (the simulated pad's contact set changing) throws the centroid millimetres and back."""
+Debounce = Annotated[Duration, Field(ge=0, le=10, description="how long a new verdict must last before the guard reports it (0: at once)")]
+HYSTERESIS = "how far back past the threshold a crossed value must come before the guard flips back"
 
 
 class _Params(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True)
 
 
+class _Tuned(Protocol):
+    """A guard's params as :func:`_judge` needs them: hashable (they key its memory), with the two settings."""
+
+    def __hash__(self) -> int: ...
+    @property
+    def debounce(self) -> float: ...
+    @property
+    def hysteresis(self) -> float: ...
+
+
+@dataclass(frozen=True)
+class _Quantity:
+    """How a guard writes its value: a label, then the value in ``unit`` (SI × ``scale``) with ``digits`` decimals."""
+
+    label: str
+    unit: str
+    scale: float = 1.0
+    digits: int = 1
+
+    def __call__(self, x: float) -> str:
+        return f"{x * self.scale:.{self.digits}f} {self.unit}"
+
+
+def _judge(ctx: RunContext, p: _Tuned, q: _Quantity, value: float | None, threshold: float, *, rising: bool, ok_if_crossed: bool) -> GuardResult:
+    """The verdict on ``value`` against ``threshold`` (``rising``: crossed at ``value ≥ threshold``,
+    else at ``value ≤ threshold``) after the guard's hysteresis and debounce, with its sentence."""
+    debounce, hysteresis = p.debounce, p.hysteresis
+    c = ctx.perception.crossing(p, value, threshold, rising=rising, debounce=debounce, hysteresis=hysteresis)
+    if value is None:
+        text = f"{q.label}: nothing in range"
+    else:
+        rel = ("≥" if c.beyond else "<") if rising else ("≤" if c.beyond else ">")
+        text = f"{q.label} {q(value)} {rel} {q(threshold)}"
+    if c.latched != c.beyond:
+        text += f" but not {'<' if rising else '>'} {q(threshold - hysteresis if rising else threshold + hysteresis)}"
+    if c.latched != c.state:
+        text += f" for {c.pending:.2f} s"
+    settings = [f"debounce {debounce:g} s"] * bool(debounce) + [f"hysteresis {q(hysteresis)}"] * bool(hysteresis)
+    if settings:
+        text += f" ({', '.join(settings)})"
+    return GuardResult(c.state == ok_if_crossed, value, threshold, text, debounce, hysteresis)
+
+
 class TactileIndicatorAbove(_Params):
     gripper: ArmName = Field("left", description="gripper whose sensorized finger is read")
     threshold: Annotated[LengthMM, Field(gt=0, description="‖I_c‖ threshold (bare numbers in mm)")] = 0.2e-3
+    debounce: Debounce = 0.0
+    hysteresis: Annotated[LengthMM, Field(ge=0, description=HYSTERESIS)] = 0.0
 
 
 def tactile_indicator_above(p: TactileIndicatorAbove, ctx: RunContext) -> GuardResult:
-    value = indicator_norm(ctx.backend.grippers[p.gripper].tactile())
-    ok = value >= p.threshold
-    rel = "≥" if ok else "<"
-    return GuardResult(ok, value, p.threshold, f"indicator {value * 1e3:.2f} mm {rel} {p.threshold * 1e3:.2f} mm")
+    value = ctx.perception.indicator(p.gripper).value
+    return _judge(ctx, p, _Quantity("indicator", "mm", 1e3, 2), value, p.threshold, rising=True, ok_if_crossed=True)
 
 
 class WirePresent(_Params):
     gripper: ArmName = Field("left", description="gripper whose fingertip proximity sensor is read")
     max_distance: Annotated[LengthMM, Field(gt=0, description="farthest reading that counts as a wire")] = 10e-3
+    debounce: Debounce = 0.0
+    hysteresis: Annotated[LengthMM, Field(ge=0, description=HYSTERESIS)] = 0.0
 
 
 def wire_present(p: WirePresent, ctx: RunContext) -> GuardResult:
     distance = ctx.backend.grippers[p.gripper].proximity()
-    if distance is None:
-        return GuardResult(False, None, p.max_distance, "proximity: nothing in range")
-    ok = distance <= p.max_distance
-    rel = "≤" if ok else ">"
-    return GuardResult(ok, distance, p.max_distance, f"proximity {distance * 1e3:.1f} mm {rel} {p.max_distance * 1e3:.1f} mm")
+    return _judge(ctx, p, _Quantity("proximity", "mm", 1e3), distance, p.max_distance, rising=False, ok_if_crossed=True)
 
 
 class ForceBelow(_Params):
     arm: ArmName = Field("left", description="arm whose wrist F/T sensor is read")
     limit: Annotated[Force, Field(gt=0, description="largest admissible force norm")] = 28.0
+    debounce: Debounce = 0.0
+    hysteresis: Annotated[Force, Field(ge=0, description=HYSTERESIS)] = 0.0
 
 
 def force_below(p: ForceBelow, ctx: RunContext) -> GuardResult:
     value = ctx.backend.arms[p.arm].wrench().force_norm
-    ok = value < p.limit
-    rel = "<" if ok else "≥"
-    return GuardResult(ok, value, p.limit, f"force {value:.1f} N {rel} {p.limit:.1f} N")
+    return _judge(ctx, p, _Quantity("force", "N"), value, p.limit, rising=True, ok_if_crossed=False)
 
 
 class Grasped(_Params):
     gripper: ArmName = Field("left", description="gripper to check")
     min_width: Annotated[LengthMM, Field(ge=0, description="opening below which the fingers closed on nothing")] = 0.5e-3
+    debounce: Debounce = 0.0
+    hysteresis: Annotated[LengthMM, Field(ge=0, description=HYSTERESIS)] = 0.0
 
 
 def grasped(p: Grasped, ctx: RunContext) -> GuardResult:
     width = ctx.backend.grippers[p.gripper].width()
-    ok = width > p.min_width
-    rel = ">" if ok else "≤"
-    return GuardResult(ok, width, p.min_width, f"gripper width {width * 1e3:.1f} mm {rel} {p.min_width * 1e3:.1f} mm")
+    return _judge(ctx, p, _Quantity("gripper width", "mm", 1e3), width, p.min_width, rising=False, ok_if_crossed=False)
 
+
+class Slip(_Params):
+    gripper: ArmName = Field("left", description="gripper whose sensorized finger is read")
+    max_shift: Annotated[LengthMM, Field(gt=0, le=20e-3, description="centroid travel within `window` that counts as slip")] = 0.5e-3
+    window: Annotated[Duration, Field(gt=0, le=TRAIL_SPAN, description="how far back the travel is measured")] = 0.1
+    debounce: Debounce = SLIP_DEBOUNCE
+    hysteresis: Annotated[LengthMM, Field(ge=0, description=HYSTERESIS)] = 0.0
+
+
+def _slip(p: Slip, ctx: RunContext, ok_if_slipping: bool) -> GuardResult:
+    travel = ctx.perception.indicator(p.gripper).travel(p.window)
+    q = _Quantity(f"centroid travel in {p.window:g} s:", "mm", 1e3, 2)
+    return _judge(ctx, p, q, travel, p.max_shift, rising=True, ok_if_crossed=ok_if_slipping)
+
+
+def slip_detected(p: Slip, ctx: RunContext) -> GuardResult:
+    return _slip(p, ctx, ok_if_slipping=True)
+
+
+def no_slip(p: Slip, ctx: RunContext) -> GuardResult:
+    return _slip(p, ctx, ok_if_slipping=False)
+
+
+_TACTILE = (tactile_topic("{gripper}") + ".indicator",)
 
 CONDITIONS = [
     ConditionInfo("tactile_indicator_above", TactileIndicatorAbove, tactile_indicator_above,  # type: ignore[arg-type]
-                  "‖I_c‖ of the sensorized finger (Eq. 3.1–3.2) is at least `threshold`",
-                  watches=(tactile_topic("{gripper}") + ".indicator",)),
+                  "‖I_c‖ of the sensorized finger (Eq. 3.1–3.2, rest re-estimated while the pad is free) is at least `threshold`",
+                  watches=_TACTILE),
     ConditionInfo("wire_present", WirePresent, wire_present,  # type: ignore[arg-type]
                   "the fingertip proximity sensor sees something within `max_distance`",
                   watches=(proximity_topic("{gripper}") + ".range",)),
@@ -90,4 +174,10 @@ CONDITIONS = [
     ConditionInfo("grasped", Grasped, grasped,  # type: ignore[arg-type]
                   "the gripper closed on something (width above `min_width`)",
                   watches=tuple(finger_topic("{gripper}") + f".position.{{gripper}}_finger_{side}" for side in ("left", "right"))),
+    ConditionInfo("slip_detected", Slip, slip_detected,  # type: ignore[arg-type]
+                  "the held part slides on the pad: its pressure centroid (Eq. 3.2) moved at least `max_shift` within `window`",
+                  watches=_TACTILE),
+    ConditionInfo("no_slip", Slip, no_slip,  # type: ignore[arg-type]
+                  "the held part does not slide on the pad (the negation of `slip_detected`, sharing its memory)",
+                  watches=_TACTILE),
 ]

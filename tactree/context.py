@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from tactree.backend import Backend
+from tactree.perception.guard_state import Perception, perception_for
 from tactree.sim.cell_description import Cell
 
 __all__ = ["RunContext", "BLACKBOARD_NAMESPACE"]
@@ -15,9 +16,14 @@ BLACKBOARD_NAMESPACE = "/tactree"
 
 @dataclass(frozen=True)
 class RunContext:
-    """The backend a tree acts through and the cell it acts on."""
+    """The backend a tree acts through, the cell it acts on, and what perception remembers over the run."""
 
     backend: Backend
+    perception: Perception = field(init=False, repr=False, compare=False)
+    """Contact indicators and guard memories (:mod:`~tactree.perception.guard_state`), shared with the run log."""
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "perception", perception_for(self.backend))
 
     @property
     def cell(self) -> Cell:

@@ -54,12 +54,19 @@ class GuardRef:
 
 @dataclass(frozen=True)
 class GuardResult:
-    """What a condition saw: pass/fail, the value, the threshold, and a sentence."""
+    """What a condition saw: pass/fail, the value, the threshold, and a sentence.
+
+    ``debounce`` [s] and ``hysteresis`` (in the threshold's unit) are the guard's own settings
+    (see :mod:`~tactree.perception.guard_state`): how long a new verdict must last before it is
+    reported, and how far back past the threshold a crossed value must come to uncross it.
+    """
 
     ok: bool
     value: float | str | None = None
     threshold: float | str | None = None
     message: str = ""
+    debounce: float = 0.0
+    hysteresis: float = 0.0
 
     def describe(self, name: str) -> str:
         """``"<name>: <message>"`` or a generic value-vs-threshold sentence."""

@@ -24,13 +24,16 @@ Behaviour = py_trees.behaviour.Behaviour
 
 @dataclass(frozen=True)
 class GuardValue:
-    """One guard evaluation shown in a blame: what it read against what it needed."""
+    """One guard evaluation shown in a blame: what it read against what it needed, and how it was
+    allowed to settle (``debounce`` [s], ``hysteresis`` in the threshold's unit; the message says both)."""
 
     name: str
     ok: bool
     value: float | str | None
     threshold: float | str | None
     message: str
+    debounce: float = 0.0
+    hysteresis: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -76,7 +79,7 @@ def _guard_values(behaviour: Behaviour) -> list[GuardValue]:
     if last is None:
         return []
     pairs = last if isinstance(last, list) else [(behaviour.guard.name, last)]
-    return [GuardValue(name, r.ok, r.value, r.threshold, r.message) for name, r in pairs]
+    return [GuardValue(name, r.ok, r.value, r.threshold, r.message, r.debounce, r.hysteresis) for name, r in pairs]
 
 
 def _failed_child(node: Behaviour) -> Behaviour | None:

@@ -111,12 +111,15 @@ def blame_log(record: RunRecord, window: float = 2.0) -> LogBlame:
 
 
 def _evals_at(record: RunRecord, node: int, upto: int) -> list[dict[str, Any]]:
-    """The latest evaluation of each guard of ``node`` at or before frame ``upto``."""
+    """The latest evaluation of each guard of ``node`` at or before frame ``upto``, with the guard's
+    ``debounce`` and ``hysteresis`` from the node table (``None`` for a condition without them)."""
+    params = {f"{g['phase']}:{g['name']}": g["params"] for g in record.nodes[node]["guards"]}
     latest: dict[str, dict[str, Any]] = {}
     for frame in record.frames[: upto + 1]:
         for n, name, ok, value, threshold, message in frame["guards"]:
             if n == node:
-                latest[name] = {"node": f"n{n}", "name": name, "ok": ok, "value": value, "threshold": threshold, "message": message}
+                settings = {k: params.get(name, {}).get(k) for k in ("debounce", "hysteresis")}
+                latest[name] = {"node": f"n{n}", "name": name, "ok": ok, "value": value, "threshold": threshold, "message": message, **settings}
     return list(latest.values())
 
 

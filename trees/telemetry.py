@@ -19,7 +19,8 @@ from typing import Any
 import numpy as np
 
 from tactree.backend import Backend
-from tactree.perception.tactile_indicator import TAXEL_PITCH, indicator_norm
+from tactree.perception.guard_state import perception_for
+from tactree.perception.tactile_indicator import TAXEL_PITCH
 
 __all__ = [
     "Sample",
@@ -94,10 +95,16 @@ def _xyz(v: tuple[float, float, float]) -> dict[str, float]:
 
 
 class SensorSampler:
-    """Reads a backend's sensors every ``period`` [s] of run time (point clouds every ``cloud_period``)."""
+    """Reads a backend's sensors every ``period`` [s] of run time (point clouds every ``cloud_period``).
+
+    The tactile frame and its ‖I_c‖ come from the run's perception state
+    (:meth:`~tactree.perception.guard_state.Perception.observe`): the logged indicator is the
+    one the guards see, and logging it changes nothing they see.
+    """
 
     def __init__(self, backend: Backend, period: float = 0.02, cloud_period: float = 1.0) -> None:
         self.backend = backend
+        self._perception = perception_for(backend)
         self.period = period
         self.cloud_period = cloud_period
         self._next = -math.inf
@@ -127,10 +134,11 @@ class SensorSampler:
             yield Sample(finger_topic(name), "sensor_msgs/JointState",
                          {"header": _header(stamp, name), "name": [f"{name}_finger_left", f"{name}_finger_right"],
                           "position": [half, half], "velocity": [], "effort": []})
-            taxels = np.asarray(gripper.tactile(), dtype=np.float32).astype(float)  # float32 on the wire: live = replay
+            frame, indicator = self._perception.observe(name)
+            taxels = np.asarray(frame, dtype=np.float32).astype(float)  # float32 on the wire: live = replay
             yield Sample(tactile_topic(name), "tactree_msgs/TactileArray",
                          {"header": _header(stamp, f"{name}_finger"), "rows": taxels.shape[0], "cols": taxels.shape[1], "pitch": TAXEL_PITCH,
-                          "voltages": taxels.ravel().tolist(), "indicator": indicator_norm(taxels)})
+                          "voltages": taxels.ravel().tolist(), "indicator": indicator})
             distance = gripper.proximity()
             yield Sample(proximity_topic(name), "sensor_msgs/Range",
                          {"header": _header(stamp, f"{name}_fingertip"), "radiation_type": 1, "field_of_view": 0.44,

@@ -1,4 +1,5 @@
-"""The tactile contact indicator of the sensorized finger (thesis §3.3.3, Eq. 3.1–3.2), on hand-computed frames.
+"""The tactile contact indicator of the sensorized finger (thesis §3.3.3, Eq. 3.1–3.2), on hand-computed frames,
+and :class:`ContactIndicator`, which follows one finger over a run (rest re-estimated while free, tare, travel).
 
 The 6 × 2 taxels sit at 3.55 mm pitch, centred on the pad, so their
 coordinates are x ∈ {±1.775, ±5.325, ±8.875} mm (rows) and y ∈ {±1.775} mm
@@ -15,6 +16,8 @@ from tactree.perception.tactile_indicator import (
     TAXEL_COLS,
     TAXEL_PITCH,
     TAXEL_ROWS,
+    TRAIL_SPAN,
+    ContactIndicator,
     centroid,
     indicator,
     indicator_norm,
@@ -105,3 +108,114 @@ def test_all_zero_voltages_give_a_zero_centroid_without_dividing_by_zero():
     with np.errstate(all="raise"):
         assert centroid(np.zeros((6, 2))) == pytest.approx([0.0, 0.0])
         assert indicator_norm(np.zeros((6, 2))) == 0.0
+
+
+# -- ContactIndicator: the indicator of one finger over a run ---------------------------
+
+
+def loaded(shift_mm: float = 0.0) -> np.ndarray:
+    """A held part on rows 2–3 (3 V in all), its pressure moved along the pad by ``shift_mm`` (a tilt, as the dryrun world makes it)."""
+    v = frame(r2c0=0.75, r2c1=0.75, r3c0=0.75, r3c1=0.75)
+    x = taxel_coordinates()[..., 0]
+    return v * (1.0 + shift_mm * MM / float(np.mean(x[2:4] ** 2)) * x) if shift_mm else v
+
+
+def test_a_new_indicator_rests_at_the_pad_centre_and_reads_zero_while_free():
+    ind = ContactIndicator()
+    assert ind.rest == pytest.approx([0.0, 0.0])
+    assert ind.update(np.zeros((6, 2)), 0.0) == 0.0
+    assert not ind.in_contact
+    assert ind.rest == pytest.approx([0.0, 0.0])  # an all-zero free pad: the centre
+    assert ind.update(loaded(), 0.02) == pytest.approx(0.0)  # the part sits on the centre
+    assert ind.in_contact
+
+
+def test_free_frames_with_a_baseline_move_the_rest_to_their_voltage_weighted_centroid():
+    ind = ContactIndicator(free_level=0.1)
+    # Σv = 0.04 V < 0.1 V: free. One frame lights row 5 (x = 8.875 mm), the next, twice as bright, row 0 (x = −8.875 mm).
+    ind.update(frame(r5c0=0.01, r5c1=0.01), 0.0)
+    assert ind.rest / MM == pytest.approx([8.875, 0.0])
+    ind.update(frame(r0c0=0.02, r0c1=0.02), 0.02)
+    assert ind.rest / MM == pytest.approx([(8.875 * 0.02 - 8.875 * 0.04) / 0.06, 0.0])  # −2.9583 mm
+    ind.update(np.zeros((6, 2)), 0.04)  # a frame without signal counts for nothing
+    assert ind.rest / MM == pytest.approx([-8.875 / 3, 0.0])
+    # in contact, ‖I_c‖ is measured from that rest: a part on the centre reads 2.9583 mm
+    assert ind.update(loaded(), 0.06) / MM == pytest.approx(8.875 / 3)
+    assert ind.rest / MM == pytest.approx([-8.875 / 3, 0.0])  # not re-estimated in contact
+
+
+def test_the_free_level_separates_free_from_loaded():
+    ind = ContactIndicator(free_level=0.5)
+    assert ind.update(frame(r5c0=0.4), 0.0) == 0.0  # 0.4 V < 0.5 V: free, rest at row 5
+    assert not ind.in_contact
+    assert ind.update(frame(r0c0=0.6), 0.02) / MM == pytest.approx(np.hypot(2 * 8.875, 0.0))
+    assert ind.in_contact
+
+
+def test_tare_takes_the_loaded_centroid_as_rest_and_the_shift_reads_in_mm():
+    ind = ContactIndicator()
+    ind.update(loaded(), 0.0)
+    off_centre = frame(r3c0=1.0, r3c1=1.0, r4c0=1.0, r4c1=1.0)  # the part held at x = 3.55 mm
+    assert ind.update(off_centre, 0.02) / MM == pytest.approx(3.55)
+    ind.tare()
+    assert ind.value == 0.0
+    assert ind.rest / MM == pytest.approx([3.55, 0.0])
+    # rows 3 and 4 at 1.0 and 1.5 V: x_c = (1.775·2 + 5.325·3) / 5 = 3.905 mm, 0.355 mm from the tared rest
+    assert ind.update(frame(r3c0=1.0, r3c1=1.0, r4c0=1.5, r4c1=1.5), 0.04) / MM == pytest.approx(0.355)
+
+
+def test_the_tilted_frame_of_the_dryrun_world_shifts_the_centroid_by_the_tilt():
+    ind = ContactIndicator()
+    ind.update(loaded(), 0.0)
+    ind.tare()
+    assert ind.update(loaded(0.2), 0.02) / MM == pytest.approx(0.2)
+    assert ind.update(loaded(-0.3), 0.04) / MM == pytest.approx(0.3)
+
+
+def test_releasing_the_part_drops_the_tare_and_estimates_the_rest_afresh():
+    ind = ContactIndicator()
+    ind.update(frame(r0c0=0.05), 0.0)  # free, rest at row 0
+    ind.update(loaded(), 0.02)
+    ind.tare()
+    assert ind.rest == pytest.approx([0.0, 0.0])
+    ind.update(frame(r5c1=0.05), 0.04)  # released: a new free period, rest from its frames only
+    assert ind.rest / MM == pytest.approx([8.875, 1.775])
+    assert ind.value == 0.0
+
+
+def test_peek_reads_what_update_would_without_changing_anything():
+    ind = ContactIndicator()
+    ind.update(loaded(), 0.0)
+    ind.tare()
+    assert ind.peek(loaded(0.2)) / MM == pytest.approx(0.2)
+    assert ind.peek(frame(r5c0=0.05)) == 0.0  # free
+    assert (ind.value, ind.stamp, ind.in_contact) == (0.0, 0.0, True)
+    assert ind.rest == pytest.approx([0.0, 0.0])
+
+
+def test_travel_is_how_far_the_centroid_moved_from_the_start_of_the_window():
+    ind = ContactIndicator()
+    for k, shift in enumerate([0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.1, 0.3, 1.0, 2.0, 1.5]):
+        ind.update(loaded(shift), 0.02 * k)  # held still for 0.1 s, then sliding and slipping back a little
+    assert ind.travel(0.1) / MM == pytest.approx(1.5)  # from t = 0.10 s (0 mm) to 1.5 mm
+    assert ind.travel(0.04) / MM == pytest.approx(0.5)  # from t = 0.16 s (1 mm)
+    assert ind.travel(0.0) == 0.0
+    ind.update(np.zeros((6, 2)), 0.22)  # released: no contact, no travel
+    assert ind.travel(0.1) == 0.0
+
+
+def test_the_first_window_of_a_contact_is_the_grasp_forming_not_a_slip():
+    ind = ContactIndicator()
+    ind.update(frame(r0c0=0.3), 0.0)  # a light first touch at the pad's end
+    for k in range(1, 8):
+        ind.update(loaded(), 0.02 * k)  # the grasp it becomes, on the centre, 9 mm from the touch
+        assert ind.travel(0.1) == pytest.approx(0.0), k
+    ind.update(loaded(1.0), 0.16)  # then the part slides 1 mm
+    assert ind.travel(0.1) / MM == pytest.approx(1.0)
+
+
+def test_the_trail_reaches_back_at_most_trail_span():
+    ind = ContactIndicator()
+    ind.update(loaded(0.0), 0.0)
+    ind.update(loaded(1.0), TRAIL_SPAN + 0.02)
+    assert ind.travel(TRAIL_SPAN) == 0.0  # the first frame fell off the trail: the latest is the only one left

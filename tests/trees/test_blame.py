@@ -13,6 +13,7 @@ import re
 import shutil
 
 import py_trees
+import pytest
 
 import tactree
 from tactree.backends import create_backend
@@ -226,3 +227,34 @@ def test_timeout_is_blamed_on_the_timeout_with_its_time(write_spec):
     assert blame.reason == "timed out after 1 s"
     assert abs(blame.time - 1.0) < 0.02
     assert blame.kind == "skill move_to"
+
+
+def test_a_debounced_guard_with_hysteresis_is_blamed_with_both_settings(write_spec):
+    path = write_spec("""
+        tactree: 1
+        name: heavy-wrist-later
+        faults:
+          signals: [{signal: force, device: left, value: 29.1, start: 0.51s}]
+        tree:
+          name: Route LU11
+          sequence:
+            - skill: route
+              name: Route LU11 wires
+              pick_from: LU11
+              clips: [clip2, clip3]
+              hold:
+                - condition: force_below
+                  limit: 28N
+                  debounce: 100ms
+                  hysteresis: 1N
+    """)
+    result, _ = run(path)
+    blame = result.failure
+    assert blame.node == "guards Route LU11 wires"
+    assert blame.time == pytest.approx(0.62)  # the force rose at the 0.52 s tick and lasted the 0.1 s debounce
+    assert blame.reason == "hold guard force_below: force 29.1 N ≥ 28.0 N (debounce 0.1 s, hysteresis 1.0 N)"
+    (guard,) = [g for g in blame.guards if not g.ok]
+    assert (guard.name, guard.value, guard.threshold, guard.debounce, guard.hysteresis) == ("hold:force_below", 29.1, 28.0, 0.1, 1.0)
+    assert "guard hold:force_below: FAILED: force 29.1 N ≥ 28.0 N (debounce 0.1 s, hysteresis 1.0 N)" in blame.format()
+    (data,) = [g for g in result.to_json()["failure"]["guards"] if not g["ok"]]
+    assert (data["debounce"], data["hysteresis"]) == (0.1, 1.0)

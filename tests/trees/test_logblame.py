@@ -288,3 +288,22 @@ def test_log_with_a_failed_root_but_no_result_record_is_still_a_failure(failed) 
     assert found.outcome == "FAILURE"
     assert found.node == "Cross"
     assert found.note == "no result record"
+
+
+def test_the_guards_debounce_and_hysteresis_are_in_the_blame_of_a_log(tmp_path) -> None:
+    text = FORCE_FAULT.replace(f"limit: {LIMIT_N:g}N", f"limit: {LIMIT_N:g}N\n              debounce: 0.1s\n              hysteresis: 1N")
+    result, record = logged(tmp_path, "debounced", text)
+    found = blame_log(record)
+    assert result.status == found.outcome == "FAILURE"
+    (guard,) = found.guards
+    assert (guard["name"], guard["debounce"], guard["hysteresis"]) == ("hold:force_below", 0.1, 1.0)
+    assert found.time == pytest.approx(FAULT_T + 0.1, abs=PERIOD + 1e-9)
+    assert f"force {FAULT_N:.1f} N ≥ {LIMIT_N:.1f} N (debounce 0.1 s, hysteresis 1.0 N)" in found.format()
+    assert json.loads(json.dumps(found.to_json()))["guards"][0]["debounce"] == 0.1
+
+
+def test_a_guard_without_settings_blames_as_before(failed) -> None:
+    _, record = failed
+    (guard,) = blame_log(record).guards
+    assert (guard["debounce"], guard["hysteresis"]) == (0.0, 0.0)
+    assert guard["message"] == f"force {FAULT_N:.1f} N ≥ {LIMIT_N:.1f} N"

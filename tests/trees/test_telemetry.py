@@ -10,6 +10,7 @@ from mcap_ros2._dynamic import generate_dynamic, serialize_dynamic
 
 import tactree
 from tactree.backends import create_backend
+from tactree.context import RunContext
 from tactree.perception.tactile_indicator import indicator_norm
 from tactree.trees.msgdefs import ROS2_TYPES, ros2_schema
 from tactree.trees.telemetry import SensorSampler, scalars
@@ -86,3 +87,37 @@ def test_wrench_scalars_include_the_force_norm() -> None:
     msg = {"header": {}, "wrench": {"force": {"x": 3.0, "y": 4.0, "z": 12.0}, "torque": {"x": 0.0, "y": 0.0, "z": 0.0}}}
     assert scalars("/left/wrench", "geometry_msgs/WrenchStamped", msg)["/left/wrench.force.norm"] == pytest.approx(13.0)
 
+
+
+def _tactile(samples) -> dict:
+    (message,) = [s.message for s in samples if s.datatype == "tactree_msgs/TactileArray"]
+    return message
+
+
+def test_the_logged_indicator_is_the_one_the_guards_see(backend) -> None:
+    seat = backend.cell.holders["holder_LU11"].pose.pose()
+    command = backend.arms["left"].move_to(seat, 1.0)
+    while not command.done:
+        backend.step(0.02)
+    sampler = SensorSampler(backend, period=0.02)
+    perception = RunContext(backend).perception
+    indicator = perception.indicator("left")
+    assert indicator.value > 0.0
+    assert _tactile(sampler.sample(backend.clock.now()))["indicator"] == indicator.value
+    indicator.tare()  # what the insertion skill does once the connector is held: the log follows
+    assert _tactile(sampler.sample(backend.clock.now() + 0.02))["indicator"] == 0.0
+
+
+def test_logging_the_tactile_array_changes_nothing_the_guards_see(backend, monkeypatch) -> None:
+    faint = np.zeros((6, 2))
+    faint[5, :] = 0.01  # a faint baseline at the pad's end: a guard reading it would move the rest there
+    frames = [faint]
+    monkeypatch.setattr(backend.grippers["left"], "tactile", lambda: frames[0])
+    sampler = SensorSampler(backend, period=0.02)
+    for k in range(5):
+        assert _tactile(sampler.sample(k * 0.02))["indicator"] == 0.0  # a free pad
+        backend.step(0.02)
+    frames[0] = np.full((6, 2), 0.5)  # then a part is grasped on the pad's centre
+    indicator = RunContext(backend).perception.indicator("left")
+    assert indicator.rest == pytest.approx([0.0, 0.0])  # no frame of the log's was taken for the rest
+    assert indicator.value == pytest.approx(0.0)

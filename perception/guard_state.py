@@ -1,0 +1,148 @@
+"""What perception remembers over a run: one contact indicator per finger, and each guard's verdict.
+
+A condition is a function of its params and the :class:`~tactree.context.RunContext`, evaluated
+each time its node is ticked; :class:`Perception` (``ctx.perception``) is where it keeps what must
+outlast one evaluation. Time stamps are the backend clock's: everything read at one stamp is read
+once, so several readers in one tick — guards, the skill, the run log — see the same values (a
+real-time backend must hold its clock at the tick's time for the length of a tick).
+
+**Hysteresis and debounce** (:meth:`Perception.crossing`). A guard compares a value with a
+threshold: a *rising* guard asks whether the value reached it (``value ≥ threshold``), a
+*falling* one whether it came down to it (``value ≤ threshold``). With ``hysteresis`` h, a
+value that has crossed stays crossed until it comes back past the threshold by more than h
+(below ``threshold − h``, or above ``threshold + h``). With ``debounce`` d [s], a new verdict is
+reported once it has lasted d seconds of run time — at the first evaluation at least d after
+the one that first saw it — so a spike shorter than d is ignored. The first evaluation reports
+what it sees. A guard's memory is keyed by its params (the same guard written twice shares
+one, and gives one answer), and lapses when the guard goes unevaluated for longer than
+``LAPSE_TICKS`` ticks (the tick being the shortest interval seen between guard evaluations):
+a node that stops and later starts again judges afresh.
+"""
+
+from __future__ import annotations
+
+import math
+import weakref
+from collections.abc import Hashable
+from dataclasses import dataclass
+
+import numpy as np
+
+from tactree.backend import Backend
+from tactree.perception.tactile_indicator import ContactIndicator
+
+__all__ = ["Crossing", "Perception", "perception_for", "LAPSE_TICKS"]
+
+LAPSE_TICKS = 1.5
+"""A guard's memory outlives a gap of at most this many ticks between two of its evaluations."""
+
+
+@dataclass(frozen=True)
+class Crossing:
+    """Whether a value is past a threshold: as read, with hysteresis, and as reported (debounced)."""
+
+    beyond: bool
+    """The value itself is past the threshold."""
+    latched: bool
+    """Past it, counting the hysteresis band."""
+    state: bool
+    """``latched`` after the debounce: the verdict to report."""
+    pending: float
+    """How long ``latched`` has differed from ``state`` [s] (0 when they agree)."""
+
+
+@dataclass
+class _Memory:
+    stamp: float
+    since: float | None
+    result: Crossing
+
+
+class Perception:
+    """The perception state of one backend's run; get it with :func:`perception_for` or ``ctx.perception``."""
+
+    def __init__(self, backend: Backend) -> None:
+        self._backend = weakref.ref(backend)  # the backend owns its perception state, not the other way round
+        self._indicators: dict[str, ContactIndicator] = {}
+        self._memories: dict[Hashable, _Memory] = {}
+        self._last_stamp: float | None = None
+        self._tick = math.inf
+
+    @property
+    def backend(self) -> Backend | None:
+        """The backend, ``None`` once it is gone."""
+        return self._backend()
+
+    def _world(self) -> Backend:
+        backend = self._backend()
+        if backend is None:
+            raise RuntimeError("the backend of this perception state is gone")
+        return backend
+
+    def indicator(self, gripper: str) -> ContactIndicator:
+        """The contact indicator of ``gripper``'s sensorized finger, updated from its tactile frame
+        at the current time stamp (at most once per stamp)."""
+        backend = self._world()
+        found = self._indicators.get(gripper)
+        if found is None:
+            found = self._indicators[gripper] = ContactIndicator()
+        now = backend.clock.now()
+        if found.stamp != now:
+            found.update(backend.grippers[gripper].tactile(), now)
+        return found
+
+    def observe(self, gripper: str) -> tuple[np.ndarray, float]:
+        """The tactile frame [V] and ‖I_c‖ [m] of ``gripper`` now, as its guards see them, without
+        updating anything: an observer (the run log) does not change what the tree perceives."""
+        backend = self._world()
+        found = self._indicators.get(gripper)
+        if found is not None and found.stamp == backend.clock.now():
+            return found.frame, found.value
+        frame = np.asarray(backend.grippers[gripper].tactile(), dtype=float)
+        return frame, (found or ContactIndicator()).peek(frame)
+
+    def crossing(self, key: Hashable, value: float | None, threshold: float, *, rising: bool, debounce: float = 0.0,
+                 hysteresis: float = 0.0) -> Crossing:
+        """Whether ``value`` is past ``threshold`` now, for the guard ``key`` (see the module docstring);
+        ``None`` (no reading) is never past it. A second call at the same stamp returns the first's answer."""
+        now = self._world().clock.now()
+        self._see(now)
+        memory = self._memories.get(key)
+        if memory is not None and memory.stamp == now:
+            return memory.result
+        beyond = value is not None and (value >= threshold if rising else value <= threshold)
+        if memory is None or now - memory.stamp > LAPSE_TICKS * self._tick + 1e-9:
+            result, since = Crossing(beyond, beyond, beyond, 0.0), None
+        else:
+            was = memory.result
+            back = threshold - hysteresis if rising else threshold + hysteresis
+            held = was.latched and value is not None and (value >= back if rising else value <= back)
+            latched = beyond or held
+            since = None if latched == was.state else (memory.since if memory.since is not None else now)
+            state = was.state
+            if since is not None and now - since >= debounce - 1e-9:
+                state, since = latched, None
+            result = Crossing(beyond, latched, state, 0.0 if since is None else now - since)
+        self._memories[key] = _Memory(now, since, result)
+        return result
+
+    def _see(self, now: float) -> None:
+        """Learn the tick: the shortest interval between the stamps of guard evaluations."""
+        if self._last_stamp is not None and now > self._last_stamp:
+            self._tick = min(self._tick, now - self._last_stamp)
+        if self._last_stamp is None or now > self._last_stamp:
+            self._last_stamp = now
+
+
+_PERCEPTIONS: dict[int, Perception] = {}
+
+
+def perception_for(backend: Backend) -> Perception:
+    """The perception state of ``backend`` (one per backend, and a backend serves one run), made on
+    first use and dropped with the backend: the tree's RunContext and the run log's sensor sampler share it."""
+    key = id(backend)
+    found = _PERCEPTIONS.get(key)
+    if found is None or found.backend is not backend:
+        found = _PERCEPTIONS[key] = Perception(backend)
+        weakref.finalize(backend, _PERCEPTIONS.pop, key, None)
+    return found
