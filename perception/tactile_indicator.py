@@ -145,10 +145,12 @@ class ContactIndicator:
         self._value = indicator_norm(v, self._rest)
         return self._value
 
-    def tare(self) -> None:
-        """Take the centroid of the latest frame as the rest position: ‖I_c‖ reads 0 from here."""
-        self._rest = centroid(self._frame)
-        self._value = 0.0
+    def tare(self, frames: int = 1) -> None:
+        """Take the mean centroid of the latest ``frames`` frames of the contact (so taxel noise does not
+        bias it; fewer if the contact is younger) as the rest position; ‖I_c‖ of the latest frame reads 0."""
+        recent = [c for _, c in list(self._trail)[-max(frames, 1):]] or [centroid(self._frame)]
+        self._rest = np.mean(recent, axis=0)
+        self._value = indicator_norm(self._frame, self._rest) if self._trail else 0.0
 
     def travel(self, window: float) -> float:
         """How far the centroid has moved within the last ``window`` [s] of contact [m]: from the

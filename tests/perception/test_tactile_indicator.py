@@ -219,3 +219,14 @@ def test_the_trail_reaches_back_at_most_trail_span():
     ind.update(loaded(0.0), 0.0)
     ind.update(loaded(1.0), TRAIL_SPAN + 0.02)
     assert ind.travel(TRAIL_SPAN) == 0.0  # the first frame fell off the trail: the latest is the only one left
+
+
+def test_tare_can_average_the_latest_frames_of_the_contact():
+    ind = ContactIndicator()
+    for k, shift in enumerate([0.3, 0.1, -0.1, 0.2]):  # a held part read through taxel noise
+        ind.update(loaded(shift), 0.02 * k)
+    ind.tare(frames=3)
+    assert ind.rest / MM == pytest.approx([(0.1 - 0.1 + 0.2) / 3, 0.0])
+    assert ind.value / MM == pytest.approx(0.2 - 0.2 / 3)  # the latest frame, from that rest
+    ind.tare(frames=10)  # more than the contact has: all of them
+    assert ind.rest / MM == pytest.approx([0.5 / 4, 0.0])
