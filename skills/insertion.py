@@ -18,9 +18,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from tactree.backend import Arm, Gripper, Pose
+from tactree.backend import Arm, Pose
 from tactree.errors import SkillFailure
-from tactree.perception.tactile_indicator import centroid, indicator_norm
 from tactree.skills.base import Program, SkillBehaviour
 
 __all__ = ["InsertionLimits", "insert_at", "insertion_frames"]
@@ -55,18 +54,21 @@ def insertion_frames(holder_pose: Pose, axis: np.ndarray, grasp_height: float, s
     return locked, locked.offset(tuple(-axis * seat_depth))
 
 
-def insert_at(node: SkillBehaviour, arm: Arm, gripper: Gripper, start: Pose, axis: np.ndarray, limits: InsertionLimits) -> Program:
-    """From ``start`` (the arm already there), push along ``axis`` until the indicator rises, then pull-test.
+def insert_at(node: SkillBehaviour, arm: Arm, gripper: str, start: Pose, axis: np.ndarray, limits: InsertionLimits) -> Program:
+    """From ``start`` (the arm already there), push along ``axis`` until ``gripper``'s indicator rises, then pull-test.
+
+    The indicator is the run's shared :class:`~tactree.perception.tactile_indicator.ContactIndicator`,
+    tared here, so the logged ``tactile.indicator`` is the value this insertion acts on.
 
     Returns a sentence with the indicator, travel and pull force on success; raises
     :class:`SkillFailure` with the values seen on each way of failing.
     """
     yield node.sleep(SETTLE)
-    frames = []
-    for _ in range(REST_FRAMES):  # the rest position of Eq. 3.1, averaged so taxel noise does not bias it
-        frames.append(centroid(gripper.tactile()))
+    perception = node.ctx.perception
+    for _ in range(REST_FRAMES):
+        perception.indicator(gripper)
         yield None
-    rest = np.mean(frames, axis=0)
+    perception.indicator(gripper).tare(frames=REST_FRAMES)  # the rest position of Eq. 3.1, averaged over the frames
     free_pull = float(np.dot(arm.wrench().force, axis))
     begin = np.asarray(arm.pose().p_world)
     insertion = node.send(arm.move_linear(tuple(axis), limits.speed, limits.max_travel))
@@ -74,7 +76,7 @@ def insert_at(node: SkillBehaviour, arm: Arm, gripper: Gripper, start: Pose, axi
     above_since: float | None = None
     while True:
         travel = float(np.linalg.norm(np.asarray(arm.pose().p_world) - begin))
-        value = indicator_norm(gripper.tactile(), rest)
+        value = perception.indicator(gripper).value
         force = arm.wrench().force_norm
         if value >= limits.indicator_threshold:
             above_since = node.ctx.now() if above_since is None else above_since

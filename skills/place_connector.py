@@ -86,7 +86,7 @@ class PlaceConnector(SkillBehaviour):
         yield arm.move_to(Pose(above.offset(tuple(exit_side * p.wire_lead)).p_world, locked.rpy_world), p.speed)
         yield arm.move_to(above, p.speed)
         yield arm.move_to(start, p.speed)
-        seen = yield from insert_at(self, arm, gripper, start, axis, p.limits())
+        seen = yield from insert_at(self, arm, p.arm, start, axis, p.limits())
         yield from set_gripper(gripper, 0.04)
         yield from retreat(arm, p.approach_height, p.speed)
         return f"{p.connector} locked: {seen}"
