@@ -5,6 +5,9 @@ The Python API has the powers of the CLI::
     spec = tactree.load("task_specs/fig3_14_lu11.yaml")   # validate (raises SpecError)
     root = tactree.compile(spec, backend)                 # py_trees behaviour tree
     result = tactree.run(spec, backend="dryrun")           # tick it to the end
+
+Campaigns of randomized trials (``tactree bench``) are
+:func:`tactree.trees.campaign.run_campaign`.
 """
 
 from __future__ import annotations
@@ -30,6 +33,7 @@ if TYPE_CHECKING:
 __version__ = "0.1.0"
 __all__ = [
     "load",
+    "load_faults",
     "compile",
     "run",
     "clear_blackboard",
@@ -51,6 +55,21 @@ def load(path: str | Path, registry: Registry | None = None) -> Spec:
     from tactree.trees.loader import load_spec
 
     return load_spec(path, registry)
+
+
+def load_faults(path: str | Path) -> Located | None:
+    """Read a faults file (what ``tactree run --faults`` takes) for :func:`run`'s ``faults``.
+
+    It replaces the spec's ``faults:`` block; the backend checks it against
+    its schema when it is created. Unreadable YAML raises :class:`SpecError`.
+    """
+    from tactree.trees.diagnostics import Diagnostics
+    from tactree.trees.source import load_yaml
+
+    diags = Diagnostics()
+    block = load_yaml(Path(path), diags)
+    diags.raise_if_any()
+    return block
 
 
 def compile(spec: Spec, backend: Backend) -> py_trees.behaviour.Behaviour:  # noqa: A001 - the API name the issue asks for

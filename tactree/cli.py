@@ -1,4 +1,4 @@
-"""The ``tactree`` command line: validate, render, run, view, replay, blame, plot, skills.
+"""The ``tactree`` command line: validate, render, run, bench, view, replay, blame, plot, skills.
 
 Exit codes: 0 success (a valid spec, a tree that ended in SUCCESS), 1 a tree
 that ended in FAILURE, 2 a user error (invalid spec, missing file, unknown
@@ -62,15 +62,9 @@ def _world(spec: Path, backend: str, seed: int | None, faults: Path | None, vide
     """Load the spec and build its backend with the run options that act on the world (faults, video, viewer)."""
     import tactree
     from tactree.backends import create_backend
-    from tactree.trees.diagnostics import Diagnostics
-    from tactree.trees.source import load_yaml
 
     loaded = tactree.load(spec)
-    block = None
-    if faults is not None:
-        diags = Diagnostics()
-        block = load_yaml(faults, diags)
-        diags.raise_if_any()
+    block = tactree.load_faults(faults) if faults is not None else None
     if (video is not None or viewer) and backend != "sim":
         raise BackendError(f"--video and --viewer need the `sim` backend, not `{backend}`")
     world = create_backend(backend, loaded, seed, block)
@@ -222,11 +216,7 @@ def run(
                                           sensor_rate=sensor_rate))
     data = {"spec": str(spec), "backend": chosen, "log": str(log_path) if log_path else None, **result.to_json()}
     if json_out is not None:
-        try:
-            json_out.write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")
-        except OSError as exc:
-            print(f"error: cannot write {json_out}: {exc}", file=sys.stderr)
-            raise typer.Exit(EXIT_USER_ERROR) from None
+        _write_json(json_out, data)
     colour = "green" if result.status == "SUCCESS" else "red"
     line = Text(result.status, style=f"bold {colour}")
     line.append(f" {spec} on {chosen}: {result.ticks} ticks, {result.sim_time:.2f} s run time, {result.wall_time:.2f} s wall")
@@ -243,6 +233,42 @@ def run(
         server.httpd.shutdown()
         _serve(server, "the run is over")
     raise typer.Exit(EXIT_OK if result.status == "SUCCESS" else EXIT_FAILURE)
+
+
+@app.command()
+def bench(
+    spec: Annotated[Path, typer.Argument(help="spec file")],
+    trials: Annotated[int, typer.Option("--trials", "-n", help="how many trials (seeds SEED … SEED + N − 1)")],
+    seed: Annotated[int, typer.Option("--seed", help="seed of the first trial")] = 0,
+    workers: Annotated[int | None, typer.Option("--workers", "-w", help="trials at once [default: every CPU]")] = None,
+    address: Annotated[str | None, typer.Option("--address", help="join this Ray cluster instead of starting a local Ray")] = None,
+    faults: Annotated[Path | None, typer.Option("--faults", help="YAML file of faults/uncertainty (replaces the spec's `faults:`)")] = None,
+    ablate: Annotated[str | None, typer.Option("--ablate", help="run without part of the tree: `recovery` (every `recovery: true` node)")] = None,
+    backend: Annotated[str, typer.Option("--backend", "-b", help="sim | dryrun")] = "sim",
+    out_dir: Annotated[Path | None, typer.Option("--out-dir", help="folder for the trials' logs [default: runs/SPEC-bench-DATE-TIME]")] = None,
+    json_out: Annotated[Path | None, typer.Option("--json", help="write the campaign's statistics as JSON here")] = None,
+) -> None:
+    """Run a campaign of randomized trials through Ray; exit 0 once it ran, whatever its success rate."""
+    from tactree.trees.campaign import default_out_dir, run_campaign
+
+    if ablate not in (None, "recovery"):
+        print(f"error: --ablate takes `recovery`, not `{ablate}`", file=sys.stderr)
+        raise typer.Exit(EXIT_USER_ERROR)
+    target = out_dir or default_out_dir(spec, RUNS_DIR)
+    result = _guarded(lambda: run_campaign(spec, trials, seed=seed, workers=workers, address=address, faults=faults,
+                                           ablate=ablate == "recovery", backend=backend, out_dir=target))
+    out.print(result.summary())
+    if json_out is not None:
+        _write_json(json_out, result.to_json())
+
+
+def _write_json(path: Path, data: Any) -> None:
+    """Write a command's ``--json`` file; a path that cannot be written exits 2."""
+    try:
+        path.write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")
+    except OSError as exc:
+        print(f"error: cannot write {path}: {exc}", file=sys.stderr)
+        raise typer.Exit(EXIT_USER_ERROR) from None
 
 
 def _read(log: Path) -> Any:

@@ -61,6 +61,8 @@ class NodeSpec:
     timeout: float | None = None
     repeat: int | None = None
     invert: bool = False
+    recovery: bool = False
+    """``recovery: true``: a recovery branch; it runs as any node, and runs record whether it ran and succeeded."""
     pre: list[GuardSpec] | None = None
     hold: list[GuardSpec] | None = None
     post: list[GuardSpec] | None = None
@@ -70,7 +72,7 @@ class NodeSpec:
     info: SkillInfo | ConditionInfo | PlannerInfo | None = None
     binding: ParamsBinding | None = None
 
-    DECORATORS = ("retry", "timeout", "repeat", "invert", "pre", "hold", "post")
+    DECORATORS = ("retry", "timeout", "repeat", "invert", "recovery", "pre", "hold", "post")
 
     @property
     def where(self) -> Location:

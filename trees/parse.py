@@ -199,12 +199,13 @@ def _parse_common(node: Located, spec: NodeSpec, path: str, diags: Diagnostics) 
             spec.timeout = seconds
         except ValueError as exc:
             diags.error(v.loc, field_path(path, "timeout"), str(exc))
-    if "invert" in values:
-        v = values["invert"]
-        if not isinstance(v.value, bool):
-            diags.error(v.loc, field_path(path, "invert"), "`invert` must be true or false")
-        else:
-            spec.invert = v.value
+    for key in ("invert", "recovery"):
+        if key in values:
+            v = values[key]
+            if not isinstance(v.value, bool):
+                diags.error(v.loc, field_path(path, key), f"`{key}` must be true or false")
+            else:
+                setattr(spec, key, v.value)
     for key in ("pre", "hold", "post"):
         if key in values:
             guards = _parse_guards(values[key], field_path(path, key), diags)

@@ -1,8 +1,9 @@
 """Static pictures of a spec's tree: unicode text, Graphviz DOT, SVG and PNG.
 
 Each node shows its kind, its name, its key params (as written in the spec),
-its decorators and its guards; expanded subtrees and includes are labelled
-with where they came from. SVG and PNG are drawn by Graphviz's ``dot``.
+its decorators (a ``recovery`` tag among them, with a bold orange border in
+DOT) and its guards; expanded subtrees and includes are labelled with where
+they came from. SVG and PNG are drawn by Graphviz's ``dot``.
 """
 
 from __future__ import annotations
@@ -16,7 +17,7 @@ from typing import Any
 from tactree.errors import TactreeError
 from tactree.trees.model import LEAVES, GuardSpec, NodeSpec, Spec
 
-__all__ = ["KIND_STYLE", "STATUS_STYLE", "render_text", "render_dot", "render_file", "graphviz", "node_summary"]
+__all__ = ["KIND_STYLE", "STATUS_STYLE", "RECOVERY_BORDER", "render_text", "render_dot", "render_file", "graphviz", "node_summary"]
 
 KIND_STYLE: dict[str, tuple[str, str, str]] = {
     "sequence": ("→", "box", "#dbe9f6"),
@@ -35,6 +36,9 @@ STATUS_STYLE: dict[str, str] = {
     "INVALID": "#9aa0a6",
 }
 """Per py_trees status: the colour the live views and plots mark a node with."""
+
+RECOVERY_BORDER = "#b35900"
+"""The border colour of a ``recovery: true`` node in drawings."""
 
 _MAX_VALUE = 40
 
@@ -70,7 +74,7 @@ def node_summary(node: NodeSpec) -> tuple[str, list[str]]:
         details.append(" ".join(f"{k}={_short(v)}" for k, v in node.params.plain().items()))
     if node.out:
         details.append(f"out → ${node.out}")
-    decorators = []
+    decorators = ["recovery"] if node.recovery else []
     if node.timeout is not None:
         decorators.append(f"timeout {node.timeout:g} s")
     if node.retry:
@@ -124,6 +128,8 @@ def render_dot(spec: Spec) -> str:
         rows = [f"<b>{html.escape(head)}</b>"] + [f'<font point-size="8">{html.escape(d)}</font>' for d in details]
         label = "<br/>".join(rows)
         style = ' style="rounded,filled,dashed"' if node.origin else ""
+        if node.recovery:
+            style += f', color="{RECOVERY_BORDER}", penwidth=2.4'
         out.append(f'  {ident} [id="{ident}", shape={shape}, fillcolor="{fill}"{style}, label=<{label}>];')
         for child in node.children:
             out.append(f"  {ident} -> {walk(child)};")

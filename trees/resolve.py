@@ -293,7 +293,7 @@ def _graft(site: NodeSpec, body: NodeSpec | None, origin: str, diags: Diagnostic
         site_value = getattr(site, key)
         if site_value in (None, False):
             continue
-        if getattr(body, key) not in (None, False):
+        if getattr(body, key) not in (None, False) and key != "recovery":  # a tag, not a wrapper: saying it twice is fine
             diags.error(site.key_locs.get(key, site.loc), field_path(site.path, key), f"`{key}` is set both here and in the definition ({body.loc})")
             return None
         setattr(body, key, site_value)

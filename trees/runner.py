@@ -6,14 +6,16 @@ for planner computations before each step (they take no simulated time), so
 a run is deterministic. On a real cell (``realtime=True``) ticks are paced by wall
 time. However the run ends — SUCCESS, FAILURE, the time limit, Ctrl-C or an
 error — the tree is halted (every running node's ``terminate`` stops what it
-started) and then every actuator is stopped.
+started) and then every actuator is stopped. Each run also records whether
+its ``recovery: true`` nodes ran and succeeded and how each child of the
+root ended, which campaigns (:mod:`~tactree.trees.campaign`) add up.
 """
 
 from __future__ import annotations
 
 import threading
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
@@ -28,6 +30,80 @@ __all__ = ["RunResult", "run_tree"]
 
 Status = py_trees.common.Status
 Outcome = Literal["SUCCESS", "FAILURE"]
+GroupStatus = Literal["SUCCESS", "FAILURE", "NOT_RUN"]
+Behaviour = py_trees.behaviour.Behaviour
+PATH_SEPARATOR = " › "
+"""How a node path is written in JSON (as :meth:`Blame.to_json` writes ``failure.path``)."""
+
+
+class _Tally:
+    """Watches the recovery nodes and the root's direct children over a run.
+
+    They are collected once; after each tick only their statuses are read
+    (a node counts as run when it is seen not INVALID after a tick, so one
+    started and halted within the same tick, by a parallel that ended there,
+    is missed). A node is watched at its outermost behaviour (with its
+    decorators), the status the run log and the viewers give it; a recovery
+    is named by the path blame would give its own behaviour.
+    """
+
+    def __init__(self, root: Behaviour) -> None:
+        outer: dict[int, Behaviour] = {}
+        inner: dict[int, Behaviour] = {}
+        for b in root.iterate():  # children before parents: the last behaviour of a spec node is its outermost
+            spec = getattr(b, "tactree_spec", None)
+            if spec is not None and spec.recovery:
+                outer[id(spec)] = b
+                if b.tactree_role == "node":  # type: ignore[attr-defined]
+                    inner[id(spec)] = b
+        self.recovery_names = _unique(PATH_SEPARATOR.join(node_path(root, inner.get(k, b))) for k, b in outer.items())
+        composite = root
+        while isinstance(composite, py_trees.decorators.Decorator):
+            composite = composite.decorated
+        self.groups = list(composite.children) or [root]
+        self.group_names = _unique(_label(b) for b in self.groups)
+        self.nodes = [*outer.values(), *self.groups]
+        self.ran = [False] * len(self.nodes)
+        self.succeeded = [False] * len(self.nodes)
+
+    def after_tick(self) -> None:
+        for i, b in enumerate(self.nodes):
+            status = b.status
+            if status is not Status.INVALID:
+                self.ran[i] = True
+                if status is Status.SUCCESS:
+                    self.succeeded[i] = True
+
+    def recoveries(self) -> dict[str, dict[str, bool]]:
+        return {name: {"ran": self.ran[i], "succeeded": self.succeeded[i]} for i, name in enumerate(self.recovery_names)}
+
+    def final_groups(self) -> dict[str, GroupStatus]:
+        """Each group's end (read before the tree is halted): started but not finished counts as FAILURE."""
+        first = len(self.recovery_names)
+        out: dict[str, GroupStatus] = {}
+        for i, (name, b) in enumerate(zip(self.group_names, self.groups, strict=True)):
+            if b.status is Status.SUCCESS:
+                out[name] = "SUCCESS"
+            else:
+                out[name] = "FAILURE" if self.ran[first + i] or b.status is not Status.INVALID else "NOT_RUN"
+        return out
+
+
+def _label(b: Behaviour) -> str:
+    spec = getattr(b, "tactree_spec", None)
+    return spec.label() if spec is not None else b.name
+
+
+def _unique(names: Iterable[str]) -> list[str]:
+    """``names`` with repeats numbered (``wait``, ``wait (2)``), so each can be a JSON key."""
+    out: list[str] = []
+    for name in names:
+        key, n = name, 1
+        while key in out:
+            n += 1
+            key = f"{name} ({n})"
+        out.append(key)
+    return out
 
 
 @dataclass
@@ -44,6 +120,10 @@ class RunResult:
     seed: int | None = None
     warnings: list[str] = field(default_factory=list)
     """Problems that did not stop the run (e.g. a log that could not be written)."""
+    recoveries: dict[str, dict[str, bool]] = field(default_factory=dict)
+    """Per ``recovery: true`` node (by its blame path): ``{"ran", "succeeded"}``."""
+    groups: dict[str, GroupStatus] = field(default_factory=dict)
+    """Per direct child of the root composite (by label): how it ended."""
 
     def to_json(self) -> dict[str, Any]:
         return {
@@ -56,6 +136,8 @@ class RunResult:
             "commands_left_after_halt": self.commands_left_after_halt,
             "seed": self.seed,
             "warnings": self.warnings,
+            "recoveries": self.recoveries,
+            "groups": self.groups,
         }
 
 
@@ -87,6 +169,7 @@ def run_tree(
     stopped_by = "tree"
     forced_reason: str | None = None
     wall_per_tick = period if realtime else (period / pace if pace else 0.0)
+    tally = _Tally(root)
     try:
         # py_trees enforces a setup timeout with a signal, which only the main thread may install
         main = threading.current_thread() is threading.main_thread()
@@ -96,6 +179,7 @@ def run_tree(
         while True:
             tree.tick()
             ticks += 1
+            tally.after_tick()
             if watch is not None:
                 watch.after_tick(ticks)
             if on_tick is not None:
@@ -122,6 +206,7 @@ def run_tree(
         final = root.status
         sim_time = backend.clock.now()
         tip = root.tip() or root
+        groups = tally.final_groups()
         if final == Status.RUNNING or forced_reason is not None:
             root.stop(Status.INVALID)
         left = len(backend.active_commands())
@@ -141,6 +226,8 @@ def run_tree(
         stopped_by=stopped_by,
         commands_left_after_halt=left,
         seed=seed,
+        recoveries=tally.recoveries(),
+        groups=groups,
     )
     if watch is not None:
         watch.finish(result.to_json())

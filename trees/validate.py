@@ -22,7 +22,7 @@ from tactree.trees.model import LEAVES, GuardSpec, NodeSpec
 from tactree.trees.modelcheck import field_path, validate_located
 from tactree.trees.source import Located
 
-__all__ = ["validate_tree", "BLACKBOARD_REF"]
+__all__ = ["validate_tree", "written_keys", "BLACKBOARD_REF"]
 
 BLACKBOARD_REF = re.compile(r"^\$([A-Za-z_][A-Za-z0-9_]*)$")
 """A whole param value ``$key`` reads blackboard key ``key`` when the node starts."""
@@ -30,10 +30,7 @@ BLACKBOARD_REF = re.compile(r"^\$([A-Za-z_][A-Za-z0-9_]*)$")
 
 def validate_tree(tree: NodeSpec, registry: Registry, cell: Cell | None, diags: Diagnostics) -> set[str]:
     """Check ``tree`` in place (attaching infos and bindings); returns the blackboard keys written."""
-    written: set[str] = set()
-    for node in tree.walk():
-        if node.kind == "planner" and node.out:
-            written.add(node.out)
+    written = written_keys(tree)
     context: dict[str, Any] = {"cell": cell} if cell is not None else {}
     checker = _Checker(registry, context, written, diags)
     for node in tree.walk():
@@ -42,6 +39,11 @@ def validate_tree(tree: NodeSpec, registry: Registry, cell: Cell | None, diags: 
         if node.kind == "parallel":
             _check_resources(node, diags)
     return written
+
+
+def written_keys(tree: NodeSpec) -> set[str]:
+    """The blackboard keys the planners of ``tree`` write (their ``out:``)."""
+    return {node.out for node in tree.walk() if node.kind == "planner" and node.out}
 
 
 class _Checker:

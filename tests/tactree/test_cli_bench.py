@@ -1,0 +1,135 @@
+"""``tactree bench``: exit codes, the JSON file, a local Ray and a Ray cluster joined with ``--address``.
+
+The cluster is a Ray head this module starts with ``ray start --head`` in a
+session of its own and stops by ending exactly the processes of that
+session (``ray stop`` would end every Ray process of the user on the machine).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import signal
+import socket
+import subprocess
+import sys
+import tempfile
+import time
+from collections.abc import Callable, Iterator
+from pathlib import Path
+
+import pytest
+
+from tests.tactree.test_cli import DIAGNOSTIC, tactree
+from tests.trees.test_campaign import RESCUE, SETTLE
+
+WriteSpec = Callable[..., Path]
+RAY = Path(sys.executable).parent / "ray"
+
+
+def test_bad_spec_is_reported_with_positions_and_exits_2(write_spec: WriteSpec, tmp_path: Path) -> None:
+    bad = write_spec("tactree: 1\ntree:\n  skill: nope\n")
+    proc = tactree("bench", str(bad), "--trials", "2", "--backend", "dryrun", cwd=tmp_path)
+    assert proc.returncode == 2
+    (found,) = DIAGNOSTIC.finditer(proc.stderr)
+    assert (found["line"], found["col"]) == ("3", "10") and "unknown skill `nope`" in found["msg"]
+    assert "Traceback" not in proc.stderr
+    assert not (tmp_path / "runs").exists()  # nothing was started
+
+
+@pytest.mark.parametrize(("args", "message"), [
+    (["--trials", "0"], "at least one trial"),
+    (["--trials", "2", "--ablate", "guards"], "--ablate takes `recovery`, not `guards`"),
+    (["--trials", "2", "--backend", "ros2"], "campaigns run on sim or dryrun, not `ros2`"),
+])
+def test_bad_options_exit_2(write_spec: WriteSpec, tmp_path: Path, args: list[str], message: str) -> None:
+    proc = tactree("bench", str(write_spec(RESCUE)), "--backend", "dryrun", *args, cwd=tmp_path)
+    assert proc.returncode == 2
+    assert message in proc.stderr and "Traceback" not in proc.stderr
+
+
+def test_an_address_where_no_cluster_listens_exits_2_at_once(write_spec: WriteSpec, tmp_path: Path) -> None:
+    proc = tactree("bench", str(write_spec(RESCUE)), "--trials", "1", "--backend", "dryrun", "--address", f"127.0.0.1:{_free_port()}",
+                   cwd=tmp_path)
+    assert proc.returncode == 2
+    assert "no Ray cluster answers at 127.0.0.1:" in proc.stderr and "Traceback" not in proc.stderr
+    assert not (tmp_path / "runs").exists()
+
+
+def test_a_local_campaign_exits_0_and_writes_the_json(write_spec: WriteSpec, tmp_path: Path) -> None:
+    """Without ``--address`` the command starts its own Ray and shuts it down."""
+    out = tmp_path / "bench.json"
+    proc = tactree("bench", str(write_spec(RESCUE)), "--trials", "2", "--workers", "1", "--backend", "dryrun", "--ablate", "recovery",
+                   "--out-dir", str(tmp_path / "logs"), "--json", str(out), cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr  # a campaign that ran, even at 0 % success
+    data = json.loads(out.read_text(encoding="utf-8"))
+    assert (data["trials"], data["successes"], data["workers"], data["ablate"]) == (2, 0, 1, True)
+    assert "0/2 = 0.0%" in proc.stdout  # the summary table
+    assert data["failures"][0]["reason"] == "left move failed: fingers jammed"
+    assert len(list((tmp_path / "logs").glob("trial-*.mcap"))) == 2
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def _session_members(sid: int) -> list[int]:
+    """Pids of the live processes in session ``sid`` (field 6 of /proc/PID/stat)."""
+    pids = []
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+        except (OSError, IndexError):
+            continue
+        if int(fields[3]) == sid and fields[0] != "Z":
+            pids.append(int(stat.parent.name))
+    return pids
+
+
+def _end_session(sid: int, grace: float = 2.0) -> None:
+    """SIGTERM every process of session ``sid``, then SIGKILL what is left after ``grace`` seconds
+    (gcs_server and raylet may take longer than a test should wait)."""
+    for sig in (signal.SIGTERM, signal.SIGKILL):
+        for pid in _session_members(sid):
+            try:
+                os.kill(pid, sig)
+            except ProcessLookupError:
+                pass
+        deadline = time.monotonic() + grace
+        while _session_members(sid) and time.monotonic() < deadline:
+            time.sleep(0.2)
+        if not _session_members(sid):
+            return
+
+
+@pytest.fixture(scope="module")
+def ray_head() -> Iterator[str]:
+    """The address of a one-CPU Ray head started for this module."""
+    if not RAY.exists() or not Path("/proc/self/stat").exists():
+        pytest.skip("needs the venv's `ray` script and /proc")
+    port = _free_port()
+    temp = tempfile.mkdtemp(prefix="tactree-ray-", dir="/tmp")
+    cmd = [str(RAY), "start", "--head", "--port", str(port), "--num-cpus", "1", "--include-dashboard=false", "--disable-usage-stats",
+           "--temp-dir", temp]
+    starter = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, start_new_session=True)
+    try:
+        output, _ = starter.communicate(timeout=120)
+        assert starter.returncode == 0, output
+        yield f"127.0.0.1:{port}"
+    finally:
+        _end_session(starter.pid)
+        shutil.rmtree(temp, ignore_errors=True)
+
+
+def test_a_campaign_joins_a_ray_cluster_with_address(ray_head: str, write_spec: WriteSpec, tmp_path: Path) -> None:
+    out = tmp_path / "bench.json"
+    proc = tactree("bench", str(write_spec(RESCUE)), "--trials", "2", "--address", ray_head, "--backend", "dryrun",
+                   "--out-dir", str(tmp_path / "logs"), "--json", str(out), cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    data = json.loads(out.read_text(encoding="utf-8"))
+    assert (data["trials"], data["successes"], data["workers"]) == (2, 2, 1)  # the head's one CPU
+    assert data["recoveries"] == {SETTLE: {"ran": 2, "rescued": 2}}
+    assert all(Path(t["log"]).is_file() for t in data["per_trial"])

@@ -1,0 +1,179 @@
+"""Campaigns: what a run records about its recoveries and groups, the statistics, and real campaigns through Ray.
+
+The recording and the statistics are checked without Ray. The campaigns
+share one local Ray (a module fixture: starting Ray takes seconds), on the
+``dryrun`` backend with a scripted fault that makes a selector's first child
+fail so its ``recovery: true`` second child rescues the run, and once on
+``sim`` with the shipped LU11 placement.
+"""
+
+from __future__ import annotations
+
+import logging
+import os
+from collections.abc import Callable, Iterator
+from pathlib import Path
+
+import pytest
+
+import tactree
+from tactree.errors import TactreeError
+from tactree.trees.campaign import CampaignResult, Trial, reason_pattern, run_campaign, wilson_interval
+from tactree.trees.logread import read_log
+from tests.conftest import TASK_SPECS
+
+WriteSpec = Callable[..., Path]
+
+RESCUE = """
+    tactree: 1
+    name: rescue
+    faults: {commands: [{device: left, kind: move, reason: fingers jammed}]}
+    tree:
+      sequence:
+        - name: Open or settle
+          selector:
+            - {skill: gripper, name: Open, width: 30mm}
+            - {skill: wait, name: Settle, duration: 0.1s, recovery: true, timeout: 5s}
+        - {skill: wait, name: Rest, duration: 0.1s}
+    """
+SETTLE = "sequence › Open or settle › timeout 5 s › Settle"
+"""The recovery's path as blame names it: every behaviour from the root down, its timeout among them."""
+
+
+# -- what one run records --------------------------------------------------------
+
+
+def test_a_run_records_the_recovery_that_rescued_it_and_each_group(write_spec: WriteSpec) -> None:
+    result = tactree.run(write_spec(RESCUE), backend="dryrun")
+    assert result.status == "SUCCESS"
+    assert result.recoveries == {SETTLE: {"ran": True, "succeeded": True}}
+    assert result.groups == {"Open or settle": "SUCCESS", "Rest": "SUCCESS"}
+    data = result.to_json()
+    assert data["recoveries"] == result.recoveries and data["groups"] == result.groups
+
+
+def test_an_unused_recovery_did_not_run_and_later_groups_did_not_run(write_spec: WriteSpec) -> None:
+    no_fault = write_spec(RESCUE.replace("faults: {commands: [{device: left, kind: move, reason: fingers jammed}]}", ""))
+    assert tactree.run(no_fault, backend="dryrun").recoveries == {SETTLE: {"ran": False, "succeeded": False}}
+    failing = write_spec(RESCUE.replace("duration: 0.1s, recovery: true, timeout: 5s", "duration: 1s, recovery: true, timeout: 0.5s"))
+    result = tactree.run(failing, backend="dryrun")
+    assert result.status == "FAILURE"
+    assert result.recoveries == {"sequence › Open or settle › timeout 0.5 s › Settle": {"ran": True, "succeeded": False}}
+    assert result.groups == {"Open or settle": "FAILURE", "Rest": "NOT_RUN"}
+
+
+def test_a_group_cut_off_by_the_time_limit_counts_as_failed(write_spec: WriteSpec) -> None:
+    result = tactree.run(write_spec(RESCUE), backend="dryrun", max_time=0.2)
+    assert result.stopped_by == "time limit"
+    assert result.groups == {"Open or settle": "SUCCESS", "Rest": "FAILURE"}
+
+
+def test_groups_of_a_single_leaf_and_of_repeated_names(write_spec: WriteSpec) -> None:
+    leaf = write_spec("tactree: 1\ntree: {skill: wait, duration: 0.1s}\n", "leaf.yaml")
+    assert tactree.run(leaf, backend="dryrun").groups == {"wait": "SUCCESS"}
+    twice = write_spec("tactree: 1\ntree:\n  sequence: [{skill: wait, duration: 0.1s}, {skill: wait, duration: 0.1s}]\n", "twice.yaml")
+    assert tactree.run(twice, backend="dryrun").groups == {"wait": "SUCCESS", "wait (2)": "SUCCESS"}
+
+
+# -- statistics ----------------------------------------------------------------------
+
+
+def test_wilson_interval_on_known_values() -> None:
+    assert wilson_interval(24, 30) == pytest.approx((0.627, 0.905), abs=5e-4)
+    assert wilson_interval(0, 10) == pytest.approx((0.0, 0.2775), abs=5e-4)
+    assert wilson_interval(10, 10) == pytest.approx((0.7225, 1.0), abs=5e-4)
+
+
+def test_reason_patterns_drop_numbers_but_keep_names() -> None:
+    assert reason_pattern("hold guard force_below: 31.2 N > 28 N at t=3.25 s") == "hold guard force_below: # N > # N at t=# s"
+    assert reason_pattern("LU11 not latched: pull test 0.0 N < -3e-1 N") == "LU11 not latched: pull test # N < # N"
+
+
+def _trial(i: int, status: str, reason: str | None = None, rescued: bool = False) -> Trial:
+    failure = {"node": "Open", "path": "sequence › Open", "reason": reason} if reason else None
+    groups = {"first": "SUCCESS" if status == "SUCCESS" else "FAILURE", "second": status if status == "SUCCESS" else "NOT_RUN"}
+    return Trial(i, 10 + i, status, 1.0 + i, 0.1 * (i + 1), f"t{i}.mcap", 0.01, failure,
+                 {"sequence › Settle": {"ran": rescued or status != "SUCCESS", "succeeded": rescued}}, groups)
+
+
+def test_failures_are_grouped_by_node_and_reason_pattern_and_recoveries_counted() -> None:
+    trials = [_trial(0, "SUCCESS", rescued=True), _trial(1, "FAILURE", "slipped at 31.2 N"), _trial(2, "FAILURE", "slipped at 29 N"),
+              _trial(3, "FAILURE", "timed out after 5 s"), _trial(4, "SUCCESS")]
+    result = CampaignResult("s.yaml", "sim", 10, 2, False, "out", trials, 3.0)
+    (slips, timeouts) = result.failure_groups()
+    assert (slips["count"], slips["pattern"], slips["example"], slips["trials"]) == (2, "slipped at # N", "slipped at 31.2 N", [1, 2])
+    assert (timeouts["count"], timeouts["node"]) == (1, "sequence › Open")
+    assert result.recoveries() == {"sequence › Settle": {"ran": 4, "rescued": 1}}  # failed trials' runs rescued nothing
+    assert result.groups() == {"first": {"trials": 5, "successes": 2}, "second": {"trials": 2, "successes": 2}}  # only trials it ran in
+    data = result.to_json()
+    assert (data["successes"], data["success_rate"]) == (2, 0.4)
+    assert data["failures"][0] == {"trial": 1, "seed": 11, "node": "sequence › Open", "reason": "slipped at 31.2 N", "log": "t1.mcap"}
+    assert data["times"]["sim_max"] == 5.0 and data["times"]["wall_mean"] == pytest.approx(0.3)
+
+
+def test_bad_input_is_refused_before_ray_starts(write_spec: WriteSpec) -> None:
+    spec = write_spec(RESCUE)
+    with pytest.raises(TactreeError, match="at least one trial"):
+        run_campaign(spec, 0, backend="dryrun")
+    with pytest.raises(TactreeError, match="not `ros2`"):
+        run_campaign(spec, 1, backend="ros2")
+    with pytest.raises(TactreeError, match="no such file"):
+        run_campaign(spec, 1, backend="dryrun", faults=spec.parent / "nope.yaml")
+
+
+# -- campaigns through Ray -------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def local_ray() -> Iterator[None]:
+    """One local Ray of two CPUs for the module's campaigns (which use it and leave it up)."""
+    import ray
+
+    os.environ.setdefault("RAY_USAGE_STATS_ENABLED", "0")
+    ray.init(address="local", num_cpus=2, include_dashboard=False, log_to_driver=False, object_store_memory=200 * 1024 * 1024,
+             logging_level=logging.WARNING)
+    try:
+        yield
+    finally:
+        ray.shutdown()
+
+
+JSON_KEYS = {"trials", "successes", "success_rate", "wilson95", "groups", "failures", "recoveries", "per_trial", "wall_time", "workers",
+             "ablate", "spec"}
+TRIAL_KEYS = {"trial", "seed", "status", "sim_time", "wall_time", "log"}
+
+
+def test_a_dryrun_campaign_counts_the_rescues_and_logs_every_trial(local_ray: None, write_spec: WriteSpec, tmp_path: Path) -> None:
+    result = run_campaign(write_spec(RESCUE), 3, seed=5, workers=2, backend="dryrun", out_dir=tmp_path / "logs", progress=False)
+    data = result.to_json()
+    assert JSON_KEYS <= set(data) and all(TRIAL_KEYS <= set(t) for t in data["per_trial"])
+    assert (data["trials"], data["successes"], data["workers"], data["ablate"]) == (3, 3, 2, False)
+    assert data["wilson95"] == pytest.approx(list(wilson_interval(3, 3)))
+    assert data["recoveries"] == {SETTLE: {"ran": 3, "rescued": 3}}
+    assert data["groups"] == {"Open or settle": {"trials": 3, "successes": 3}, "Rest": {"trials": 3, "successes": 3}}
+    assert [(t["trial"], t["seed"]) for t in data["per_trial"]] == [(0, 5), (1, 6), (2, 7)]
+    assert sorted(p.name for p in (tmp_path / "logs").iterdir()) == ["trial-000-s5.mcap", "trial-001-s6.mcap", "trial-002-s7.mcap"]
+    for t in data["per_trial"]:
+        record = read_log(t["log"])
+        assert record.result is not None and record.result["status"] == "SUCCESS" and record.result["seed"] == t["seed"]
+    assert all(t.overhead >= 0 for t in result.trials)
+
+
+def test_an_ablated_campaign_fails_where_the_recovery_rescued(local_ray: None, write_spec: WriteSpec, tmp_path: Path) -> None:
+    result = run_campaign(write_spec(RESCUE), 3, workers=2, backend="dryrun", ablate=True, out_dir=tmp_path, progress=False)
+    data = result.to_json()
+    assert (data["successes"], data["ablate"], data["recoveries"]) == (0, True, {})
+    assert data["groups"] == {"Open or settle": {"trials": 3, "successes": 0}, "Rest": {"trials": 0, "successes": 0}}
+    (group,) = data["failure_groups"]
+    assert (group["node"], group["example"], group["count"]) == ("sequence › Open or settle › Open", "left move failed: fingers jammed", 3)
+    assert [f["trial"] for f in data["failures"]] == [0, 1, 2]
+
+
+def test_a_short_sim_campaign_of_the_lu11_placement(local_ray: None, tmp_path: Path) -> None:
+    result = run_campaign(TASK_SPECS / "place_lu11.yaml", 2, workers=2, backend="sim", out_dir=tmp_path, progress=False)
+    data = result.to_json()
+    assert [t["seed"] for t in data["per_trial"]] == [0, 1]
+    assert all(t["sim_time"] > 1.0 for t in data["per_trial"])
+    assert list(data["groups"]) == ["Place LU11 connector"]
+    for t in data["per_trial"]:
+        assert read_log(t["log"]).result["status"] == t["status"]

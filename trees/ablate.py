@@ -1,0 +1,38 @@
+"""Ablations of a loaded spec: the same task with a part of the tree taken out.
+
+``tactree bench --ablate recovery`` runs a campaign on the tree without its
+recovery branches, so its success rate against the full tree's says what the
+``recovery: true`` nodes buy under the same sampled faults.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+from tactree.errors import TactreeError
+from tactree.trees.model import NodeSpec, Spec
+from tactree.trees.validate import written_keys
+
+__all__ = ["ablate_recovery"]
+
+
+def ablate_recovery(spec: Spec) -> Spec:
+    """A copy of ``spec`` whose tree lacks every ``recovery: true`` node.
+
+    A composite left with one child stays a composite of one child; one left
+    with none is removed too. ``retry:`` is not recovery unless the node is
+    tagged. The original spec is not changed (nodes are copied, not edited).
+    """
+    tree = _without_recovery(spec.tree)
+    if tree is None:
+        raise TactreeError(f"{spec.file}: without its recovery nodes the spec has no tree left")
+    return replace(spec, tree=tree, blackboard_keys=written_keys(tree))
+
+
+def _without_recovery(node: NodeSpec) -> NodeSpec | None:
+    if node.recovery:
+        return None
+    if not node.children:
+        return node
+    kept = [c for c in (_without_recovery(child) for child in node.children) if c is not None]
+    return replace(node, children=kept) if kept else None
