@@ -4,7 +4,8 @@ Commands complete after their nominal duration (distance / speed), sensors
 return nominal values, and faults can be scripted. One contact model is kept
 so insertion logic can be exercised: while the tool point is inside a
 holder's seat (within ``capture_radius`` of its axis), the sensorized
-finger's pressure pattern shifts in proportion to the depth reached, and a
+finger's pressure pattern shifts in proportion to the depth reached in the
+seat's last ``TAB_ZONE`` (where the tabs push back), and a
 connector pushed deep enough latches: lifting it pulls on the wrist like a
 spring (the pull test of PC). This is
 **not** evidence that a skill works on a real or simulated cell; the MuJoCo
@@ -183,12 +184,12 @@ class DryrunGripper(_Device):
 
     def tactile(self) -> np.ndarray:
         v = np.full((TAXEL_ROWS, TAXEL_COLS), self.REST_VOLTAGE)
-        depth = self.world._seat_depth_reached(self.arm)
+        depth, seat = self.world._seat_depth_reached(self.arm)
         if depth > 0.0:
             # A pressure tilt along the pad: v_i ∝ 1 + k·x_i puts the centroid of
             # Eq. 3.2 at k·mean(x²), so k = shift / mean(x²) gives the shift exactly.
             x = taxel_coordinates()[..., 0]
-            shift = depth * self.world.TACTILE_GAIN
+            shift = max(0.0, depth - (seat - self.world.TAB_ZONE)) * self.world.TACTILE_GAIN
             v = v * (1.0 + depth / 0.004) * (1.0 + shift / float(np.mean(x**2)) * x)
         if self.world._active_signals("tactile_dead", self.name):
             v[:] = 0.0
@@ -251,14 +252,18 @@ class DryrunBackend(CommandLedger):
     faults: DryrunFaults = field(default_factory=DryrunFaults)
     name: str = "dryrun"
 
-    TACTILE_GAIN = 0.05
-    """Centroid shift per metre of seat depth reached (0.2 mm at 4 mm)."""
+    TACTILE_GAIN = 0.1
+    """Centroid shift per metre pushed into a holder's tab zone (0.2 mm at 2 mm)."""
+    TAB_ZONE = 0.004
+    """The last stretch of a seat, before the lock, where the tabs push back [m]."""
     NOMINAL_PROXIMITY = 0.006
     """Fingertip proximity reading with a wire between the fingers [m]."""
     CAPTURE_RADIUS = 0.002
     """Lateral distance from a holder axis within which insertion engages [m]."""
-    LATCH_DEPTH = 0.003
-    """Seat depth past which the tabs hold the connector [m]."""
+    LATCH_MARGIN = 0.003
+    """A connector within this of the locked pose is held by the tabs [m]."""
+    GRIP_SLACK = 0.001
+    """A gripper opened at most this much wider than a connector still holds it [m]."""
     LATCH_STIFFNESS = 5000.0
     """Tension per metre a latched connector is lifted (the pull test's spring) [N/m]."""
 
@@ -288,20 +293,24 @@ class DryrunBackend(CommandLedger):
         t = self.clock.t
         return [f for f in self.faults.signals if f.signal == signal and f.device == device and f.start <= t < f.end]
 
-    def _seat_depth_reached(self, arm: DryrunArm) -> float:
-        """Depth the held connector reached inside a holder's seat [m] (0 outside every seat); deep enough latches it."""
+    def _seat_depth_reached(self, arm: DryrunArm) -> tuple[float, float]:
+        """(depth the held connector reached inside a holder's seat, that seat's depth) [m], (0, 0) outside every seat.
+
+        A connector pushed deep enough latches."""
         for name, along, lateral, holder in self._holder_frames(arm):
             if 0.0 < along and lateral <= self.CAPTURE_RADIUS:
                 depth = min(along, holder.seat_depth)
-                if depth >= self.LATCH_DEPTH:
+                if depth >= holder.seat_depth - self.LATCH_MARGIN:
                     self._latched[name] = max(self._latched.get(name, 0.0), depth)
-                return depth
-        return 0.0
+                return depth, holder.seat_depth
+        return 0.0, 0.0
 
     def _latch_tension(self, arm: DryrunArm) -> np.ndarray:
-        """Force on the arm's wrist from a latched connector lifted above the depth it latched at [N]."""
+        """Force on the arm's wrist from a latched connector its gripper still holds, lifted above the depth it latched at [N]."""
+        gripper = self.grippers.get(arm.name)
         for name, along, lateral, holder in self._holder_frames(arm):
-            if name in self._latched and lateral <= self.CAPTURE_RADIUS:
+            holding = gripper is not None and gripper.width() <= self.cell.connector(holder.branch).width + self.GRIP_SLACK
+            if name in self._latched and holding and lateral <= self.CAPTURE_RADIUS:
                 lift = self._latched[name] - along
                 if lift > 0.0:
                     return holder.axis() * self.LATCH_STIFFNESS * lift

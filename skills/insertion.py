@@ -5,8 +5,9 @@ insertion axis at constant speed while the tactile indicator ‖I_c‖ (Eq.
 3.1–3.2, rest taken once the held connector is still) is watched. The
 indicator rises when the housing meets resistance — the tabs giving way and
 the seat, but also a holder edge the housing landed on when the holder is
-not where the CAD says (the first failure mode of §3.4.2). So a rise alone
-does not prove locking: after a further ``OVERTRAVEL`` a short *pull test* follows, lifting the connector
+not where the CAD says (the first failure mode of §3.4.2). A rise well
+short of the seat depth is such a landing and fails at once. A rise near it
+still does not prove locking: after a further ``OVERTRAVEL`` a short *pull test* follows, lifting the connector
 by ``pull_test`` while watching the wrist force along the axis. Latched
 tabs hold it and the tension (beyond the weight read while it hung free)
 grows past ``pull_force``; a housing lying on an edge comes up freely. Both numbers are reported in the reason either way.
@@ -30,6 +31,8 @@ REST_FRAMES = 5
 """Ticks of taxel frames averaged into the rest position."""
 DEBOUNCE = 0.06
 """How long the indicator must stay above its threshold to count, so one noisy frame does not end the insertion [s]."""
+EARLY_RISE = 4e-3
+"""An indicator rise this far short of the seat means the housing landed on the holder, not in it [m]."""
 OVERTRAVEL = 1.0e-3
 """Push on past the indicator's rise so the tab hooks snap over the latch plate before the pull test [m]."""
 PULL_SPEED = 0.004
@@ -44,6 +47,10 @@ class InsertionLimits:
     indicator_threshold: float
     max_travel: float
     slip_force: float
+    seat_depth: float
+    """Travel from the insertion start to the locked pose (the holder's ``seat_depth``)."""
+    verify: bool
+    """Check the landing depth and pull-test after the rise; off, the indicator alone decides (the thesis procedure)."""
     pull_test: float
     pull_force: float
 
@@ -93,8 +100,11 @@ def insert_at(node: SkillBehaviour, arm: Arm, gripper: str, start: Pose, axis: n
             raise SkillFailure(f"indicator {peak * 1e3:.2f} mm < {limits.indicator_threshold * 1e3:.2f} mm after {travel * 1e3:.1f} mm travel")
         yield None
     seen = f"indicator {value * 1e3:.2f} mm after {travel * 1e3:.1f} mm"
-    if limits.pull_test <= 0:
+    if not limits.verify:
         return seen
+    if travel < limits.seat_depth - EARLY_RISE:
+        # Pushing on into a hard stop would only squeeze the housing out of position between the fingers.
+        raise SkillFailure(f"landed on the holder: {seen} of the {limits.seat_depth * 1e3:.1f} mm to the seat")
     yield node.send(arm.move_linear(tuple(axis), PULL_SPEED, OVERTRAVEL))
     yield node.sleep(0.1)
     pull = node.send(arm.move_linear(tuple(-axis), PULL_SPEED, limits.pull_test))

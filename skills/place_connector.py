@@ -38,13 +38,14 @@ class InsertionParams(MotionParams):
     indicator_threshold: Annotated[LengthMM, Field(gt=0, le=5e-3, description="‖I_c‖ that signals locking (bare numbers in mm)")] = 0.2e-3
     max_travel: Annotated[Length, Field(gt=0, le=0.05, description="insertion travel limit")] = 0.02
     slip_force: Annotated[Force, Field(gt=0, description="wrist force that aborts the insertion (slip, Fig. 3.4)")] = 28.0
-    pull_test: Annotated[Length, Field(ge=0, le=0.01, description="lift of the pull test that proves the tabs latched (0: none)")] = 3e-3
+    verify: bool = Field(True, description="prove latching: fail a rise far short of the seat, then pull-test (false: the indicator alone, as in the thesis)")
+    pull_test: Annotated[Length, Field(gt=0, le=0.01, description="lift of the pull test that proves the tabs latched")] = 3e-3
     pull_force: Annotated[Force, Field(gt=0, le=28, description="tension during the pull test that proves latching")] = 3.0
     arm: ArmName = "left"
 
-    def limits(self) -> InsertionLimits:
-        return InsertionLimits(abs(self.vel_max) or 0.01, self.indicator_threshold, self.max_travel, self.slip_force,
-                               self.pull_test, self.pull_force)
+    def limits(self, seat_depth: float) -> InsertionLimits:
+        return InsertionLimits(abs(self.vel_max) or 0.01, self.indicator_threshold, self.max_travel, self.slip_force, seat_depth,
+                               self.verify, self.pull_test, self.pull_force)
 
 
 class PlaceConnectorParams(InsertionParams):
@@ -86,7 +87,7 @@ class PlaceConnector(SkillBehaviour):
         yield arm.move_to(Pose(above.offset(tuple(exit_side * p.wire_lead)).p_world, locked.rpy_world), p.speed)
         yield arm.move_to(above, p.speed)
         yield arm.move_to(start, p.speed)
-        seen = yield from insert_at(self, arm, p.arm, start, axis, p.limits())
+        seen = yield from insert_at(self, arm, p.arm, start, axis, p.limits(holder.seat_depth))
         yield from set_gripper(gripper, 0.04)
         yield from retreat(arm, p.approach_height, p.speed)
         return f"{p.connector} locked: {seen}"

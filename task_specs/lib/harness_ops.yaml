@@ -3,8 +3,9 @@ tactree: 1
 name: harness-ops
 
 subtrees:
-  # Insert a connector; if the tactile indicator does not rise, try again
-  # slower and with a longer travel (a first, simple recovery).
+  # Insert a connector; if it does not latch (the indicator stays low, or it
+  # rose on a tab edge and the pull test lifts the housing freely), search for
+  # the seat around the nominal pose with the connector still in hand.
   place_with_recovery:
     params: {connector: null, threshold: 0.20}
     selector:
@@ -13,15 +14,16 @@ subtrees:
         connector: ${connector}
         vel_max: -0.01
         indicator_threshold: ${threshold}
-        timeout: 30s
-      - skill: place_connector
-        name: Re-insert ${connector} slower
-        connector: ${connector}
-        vel_max: -0.005
-        max_travel: 25mm
-        indicator_threshold: ${threshold}
-        retry: 1
         timeout: 40s
+      - skill: insert_connector
+        name: Search seat of ${connector}
+        connector: ${connector}
+        vel_max: -0.01
+        indicator_threshold: ${threshold}
+        search_step: 1.5mm
+        search_rings: 2
+        recovery: true
+        timeout: 120s
 
   # Route grasped wires through clips, then push them into the clips.
   route_branch:

@@ -271,14 +271,14 @@ def _reach(backend, point) -> None:
     completion_time(backend, backend.arms["left"].move_to(Pose(tuple(point)), 1.0))
 
 
-def test_tactile_pattern_shifts_with_the_depth_reached_in_a_seat(cell):
+def test_tactile_pattern_shifts_with_the_depth_reached_in_the_tab_zone(cell):
     holder = cell.holders["holder_LU11"]
     grasp = np.array([0.0, 0.0, cell.connector("LU11").grasp_height])  # the TCP holds the connector this far above its centre
-    entry = np.asarray(holder.pose.xyz) + grasp + np.array([0.0, 0.0, holder.seat_depth])  # insertion axis is −z
+    tabs = np.asarray(holder.pose.xyz) + grasp + np.array([0.0, 0.0, DryrunBackend.TAB_ZONE])  # insertion axis is −z
     readings = []
     for depth in (0.0, 0.001, 0.002, 0.003):
         backend = world(cell)
-        _reach(backend, entry - np.array([0.0, 0.0, depth]))
+        _reach(backend, tabs - np.array([0.0, 0.0, depth]))
         readings.append(indicator_norm(backend.grippers["left"].tactile()))
     assert readings[0] == pytest.approx(0.0, abs=1e-12)
     assert readings[1] > 0.0
@@ -286,12 +286,12 @@ def test_tactile_pattern_shifts_with_the_depth_reached_in_a_seat(cell):
 
 
 def test_tactile_gain_gives_the_documented_shift(cell):
-    """``TACTILE_GAIN`` is documented as the centroid shift per metre of seat depth: 0.2 mm at 4 mm."""
+    """``TACTILE_GAIN`` is documented as the centroid shift per metre pushed into the tab zone: 0.2 mm at 2 mm."""
     holder = cell.holders["holder_LU11"]
     backend = world(cell)
     grasp = cell.connector("LU11").grasp_height
-    _reach(backend, np.asarray(holder.pose.xyz) + np.array([0.0, 0.0, grasp + holder.seat_depth - 0.004]))
-    assert indicator_norm(backend.grippers["left"].tactile()) == pytest.approx(DryrunBackend.TACTILE_GAIN * 0.004, rel=0.1)
+    _reach(backend, np.asarray(holder.pose.xyz) + np.array([0.0, 0.0, grasp + DryrunBackend.TAB_ZONE - 0.002]))
+    assert indicator_norm(backend.grippers["left"].tactile()) == pytest.approx(DryrunBackend.TACTILE_GAIN * 0.002, rel=0.1)
 
 
 def test_insertion_engages_only_within_the_capture_radius(cell):

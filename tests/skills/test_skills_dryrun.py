@@ -57,8 +57,6 @@ def params(**values: str) -> str:
 
 SUCCESS_CASES = {
     "place_connector": (params(connector="LU11"), r"LU11 locked: indicator (\d+\.\d\d) mm after \d+\.\d mm, latched: pull test \d+\.\d N"),
-    "insert_connector": (params(connector="LU11"),
-                         r"LU11 locked at search point \(\+0, \+0\) mm after 0 misses: indicator \d+\.\d\d mm after \d+\.\d mm, latched: pull test \d+\.\d N"),
     "grasp_wires": (params(pick_from="LU11", wires="3", proximity="true"), r"grasped 3 wires of LU11 at P_g = 8\.0 mm"),
     "separate": (params(pick_from="MO6", wires="2"), r"separated 2 wires of MO6"),
     "route": (params(pick_from="LU11", clips="[clip2, clip3, clip5]", lateral="[0, -1, 0]"), r"routed LU11 through clip2, clip3, clip5"),
@@ -70,10 +68,35 @@ SUCCESS_CASES = {
 }
 
 
+NEEDS_A_HELD_PART = {"insert_connector"}
+"""Skills that start from what an earlier skill left (a connector in the gripper); tested in a sequence below."""
+
+
 def test_every_builtin_skill_has_a_success_case():
     builtins = Registry()
     tactree.skills.register(builtins)
-    assert set(SUCCESS_CASES) == set(builtins.names("skill"))
+    assert set(SUCCESS_CASES) | NEEDS_A_HELD_PART == set(builtins.names("skill"))
+
+
+def test_insert_connector_latches_a_connector_already_in_the_gripper(write_spec):
+    spec = tactree.load(write_spec("""
+        tactree: 1
+        tree:
+          sequence:
+            - skill: gripper
+              width: 0mm
+            - skill: insert_connector
+              name: Under test
+              connector: LU11
+    """))
+    backend = create_backend("dryrun", spec)
+    tactree.clear_blackboard()
+    root = tactree.compile(spec, backend)
+    result = run_tree(root, backend)
+    assert result.status == "SUCCESS", result.failure and result.failure.format()
+    node = next(n for n in root.iterate() if n.name == "Under test")
+    assert re.fullmatch(r"LU11 locked at search point \(\+0, \+0\) mm after 0 misses: indicator \d+\.\d\d mm after \d+\.\d mm, "
+                        r"latched: pull test \d+\.\d N", node.feedback_message), node.feedback_message
 
 
 @pytest.mark.parametrize("skill", list(SUCCESS_CASES))

@@ -51,7 +51,7 @@ def test_validate_reports_every_error_with_position_and_exits_2(write_spec) -> N
     proc = tactree("validate", str(bad))
     assert proc.returncode == 2
     found = [(int(m["line"]), int(m["col"]), m["msg"]) for m in DIAGNOSTIC.finditer(proc.stderr)]
-    assert (4, 14) == found[0][:2] and "did you mean `place_connector`?" in found[0][2]
+    assert (4, 14) == found[0][:2] and "did you mean `place_connector`" in found[0][2]
     assert (7, 17) == found[1][:2] and "unknown duration unit `parsecs`" in found[1][2]
     assert "Traceback" not in proc.stderr + proc.stdout
 

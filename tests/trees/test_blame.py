@@ -98,7 +98,7 @@ def test_blame_format_and_json_carry_reason_location_and_time(write_spec):
 
 
 def test_blame_follows_a_selector_and_retry_into_the_included_library(tmp_path, write_spec):
-    """The shipped demo's recovery subtree: both insertions fail, the last attempt of the retry is blamed."""
+    """The shipped demo's recovery subtree: the insertion and its search both fail, and the search is blamed."""
     library = tmp_path / "lib" / "harness_ops.yaml"
     library.parent.mkdir()
     shutil.copy(TASK_SPECS / "lib" / "harness_ops.yaml", library)
@@ -107,7 +107,7 @@ def test_blame_follows_a_selector_and_retry_into_the_included_library(tmp_path, 
         name: demo-off-holder
         include: [lib/harness_ops.yaml]
         faults:
-          holder_offsets: {LU11: [0.005, 0.0, 0.0]}
+          holder_offsets: {LU11: [0.008, 0.0, 0.0]}
         tree:
           sequence:
             - use: place_with_recovery
@@ -116,10 +116,11 @@ def test_blame_follows_a_selector_and_retry_into_the_included_library(tmp_path, 
     """)
     result, _ = run(path)
     blame = result.failure
-    assert blame.node == "Re-insert LU11 slower"
-    assert blame.path == ["sequence", "Place LU11 connector", "retry ×1", "timeout 40 s", "Re-insert LU11 slower"]
-    assert re.fullmatch(r"indicator 0\.00 mm < 0\.20 mm after \d+\.\d mm travel", blame.reason), blame.reason
-    line, col = line_col(library, "skill: place_connector", occurrence=2)
+    assert blame.node == "Search seat of LU11"
+    assert blame.path == ["sequence", "Place LU11 connector", "timeout 120 s", "guards Search seat of LU11", "Search seat of LU11"]
+    assert re.fullmatch(r"no search point latched \(25 tried\); last \(\+3, \+3\) mm: indicator 0\.00 mm < 0\.20 mm after \d+\.\d mm travel",
+                        blame.reason), blame.reason
+    line, col = line_col(library, "skill: insert_connector")
     assert blame.location == f"{library.resolve()}:{line}:{col}"
 
 

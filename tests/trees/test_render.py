@@ -16,7 +16,7 @@ def test_text_render_shows_every_node_and_its_details() -> None:
     for node in spec.tree.walk():
         assert node.label() in text
     assert "⟦use place_with_recovery⟧" in text and "⟦use route_branch⟧" in text
-    assert "timeout 40 s · retry ×1" in text
+    assert "recovery · timeout 120 s" in text
     assert "hold: force_below(limit=28N)" in text
     assert "pre: wire_present" in text and "post: grasped" in text
     assert "out → $lu11_grasp_z" in text
@@ -38,4 +38,4 @@ def test_dot_render_is_valid_graphviz_with_one_vertex_per_node() -> None:
     assert exe is not None, "Graphviz `dot` is installed by scripts/bootstrap.sh"
     proc = subprocess.run([exe, "-Tsvg"], input=dot, capture_output=True, text=True, check=False)
     assert proc.returncode == 0, proc.stderr
-    assert "insert LU11 slower" in proc.stdout
+    assert "Search seat of LU11" in proc.stdout

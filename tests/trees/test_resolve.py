@@ -428,7 +428,7 @@ def test_origin_labels_on_the_shipped_demo() -> None:
     }
     place = tree.children[0]
     assert place.kind == "selector" and place.name == "Place LU11 connector"
-    assert [c.name for c in place.children] == ["Insert LU11", "Re-insert LU11 slower"]
+    assert [c.name for c in place.children] == ["Insert LU11", "Search seat of LU11"]
     assert [params_of(c)["indicator_threshold"] for c in place.children] == [pytest.approx(0.2e-3)] * 2
     route = tree.children[3]
     assert [c.name for c in route.children] == ["Route LU11 wires", "Push LU11 wires down"]

@@ -182,7 +182,7 @@ def test_unknown_skill(write_spec: WriteSpec) -> None:
               connector: LU11
         """)
     check(the_error(path, "tree.sequence[0].skill"), path, 4, 14,
-          "unknown skill `place_conector`", "did you mean `place_connector`?")
+          "unknown skill `place_conector`", "did you mean `place_connector`")
 
 
 def test_unknown_condition_in_hold(write_spec: WriteSpec) -> None:
