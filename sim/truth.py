@@ -45,6 +45,11 @@ class GroundTruth:
         chain, ids = self._wires[wire]
         return chain_points(self.data, ids, np.asarray(chain.segment_lengths), per_segment=8)
 
+    def audit(self) -> dict[str, dict[str, object]]:
+        """What a benchmark checks after a run: which connectors are locked, which wires each clip retains."""
+        return {"connectors_locked": {b: self.connector_locked(b) for b in sorted(self._connector)},
+                "clips": {c: self.wires_in_clip(c) for c in sorted(self.scene.clip_frames)}}
+
     def wires_in_clip(self, clip: str) -> list[str]:
         """Names of the wires with a centreline point retained by ``clip``."""
         pos, rot = self.scene.clip_frames[clip]

@@ -7,7 +7,7 @@ indicator rises when the housing meets resistance — the tabs giving way and
 the seat, but also a holder edge the housing landed on when the holder is
 not where the CAD says (the first failure mode of §3.4.2). A rise well
 short of the seat depth is such a landing and fails at once. A rise near it
-still does not prove locking: after a further ``OVERTRAVEL`` a short *pull test* follows, lifting the connector
+still does not prove locking: after pushing on to just past the seat a short *pull test* follows, lifting the connector
 by ``pull_test`` while watching the wrist force along the axis. Latched
 tabs hold it and the tension (beyond the weight read while it hung free)
 grows past ``pull_force``; a housing lying on an edge comes up freely. Both numbers are reported in the reason either way.
@@ -34,7 +34,9 @@ DEBOUNCE = 0.06
 EARLY_RISE = 4e-3
 """An indicator rise this far short of the seat means the housing landed on the holder, not in it [m]."""
 OVERTRAVEL = 1.0e-3
-"""Push on past the indicator's rise so the tab hooks snap over the latch plate before the pull test [m]."""
+"""Push on past the indicator's rise, and past the nominal seat, so the tab hooks snap over the latch plate before the pull test [m]."""
+PUSH_FORCE = 0.8
+"""That push stops at this fraction of the slip force, so the connector does not slide between the fingers."""
 PULL_SPEED = 0.004
 """Lift speed of the pull test [m/s]."""
 
@@ -105,7 +107,14 @@ def insert_at(node: SkillBehaviour, arm: Arm, gripper: str, start: Pose, axis: n
     if travel < limits.seat_depth - EARLY_RISE:
         # Pushing on into a hard stop would only squeeze the housing out of position between the fingers.
         raise SkillFailure(f"landed on the holder: {seen} of the {limits.seat_depth * 1e3:.1f} mm to the seat")
-    yield node.send(arm.move_linear(tuple(axis), PULL_SPEED, OVERTRAVEL))
+    # Push on to a little past the nominal seat (at least OVERTRAVEL), so the tab hooks snap over the latch plate,
+    # but stop short of the slip force: the indicator often rises while the tabs are still on the plate's edge.
+    push = node.send(arm.move_linear(tuple(axis), PULL_SPEED, max(OVERTRAVEL, limits.seat_depth + OVERTRAVEL - travel)))
+    while not push.done:
+        if arm.wrench().force_norm >= PUSH_FORCE * limits.slip_force:
+            push.cancel()
+            break
+        yield None
     yield node.sleep(0.1)
     pull = node.send(arm.move_linear(tuple(-axis), PULL_SPEED, limits.pull_test))
     held = 0.0

@@ -74,13 +74,16 @@ class Trial:
     failure: dict[str, Any] | None = None
     recoveries: dict[str, dict[str, bool]] = field(default_factory=dict)
     groups: dict[str, str] = field(default_factory=dict)
+    truth: dict[str, Any] = field(default_factory=dict)
+    """The simulator's ground truth after the run (``sim`` only; see :meth:`~tactree.sim.truth.GroundTruth.audit`)."""
 
     @classmethod
     def from_reply(cls, job: TrialJob, reply: dict[str, Any], round_trip: float) -> Trial:
         """The driver's record of ``job`` from the worker's ``reply`` and the task's ``round_trip`` [s]."""
         r = reply["result"]
         return cls(job.trial, job.seed, r["status"], r.get("sim_time", 0.0), r.get("wall_time", 0.0), job.log,
-                   max(0.0, round_trip - reply["worker_time"]), r.get("failure"), r.get("recoveries", {}), r.get("groups", {}))
+                   max(0.0, round_trip - reply["worker_time"]), r.get("failure"), r.get("recoveries", {}), r.get("groups", {}),
+                   r.get("truth", {}))
 
 
 def wilson_interval(k: int, n: int, z: float = 1.959963984540054) -> tuple[float, float]:
@@ -134,12 +137,14 @@ class CampaignResult:
         return out
 
     def recoveries(self) -> dict[str, dict[str, int]]:
-        """Per recovery node: in how many trials it ran, and rescued the trial (it ran, succeeded and the trial succeeded)."""
+        """Per recovery node: in how many trials it ran, succeeded (its branch went on), and rescued the trial
+        (it ran, succeeded and the whole trial succeeded)."""
         out: dict[str, dict[str, int]] = {}
         for t in self.trials:
             for name, seen in t.recoveries.items():
-                row = out.setdefault(name, {"ran": 0, "rescued": 0})
+                row = out.setdefault(name, {"ran": 0, "succeeded": 0, "rescued": 0})
                 row["ran"] += seen["ran"]
+                row["succeeded"] += seen["ran"] and seen["succeeded"]
                 row["rescued"] += seen["ran"] and seen["succeeded"] and t.status == "SUCCESS"
         return out
 
@@ -171,14 +176,23 @@ class CampaignResult:
             out[f"{key}_mean"], out[f"{key}_max"] = sum(values) / len(values), max(values)
         return out
 
+    def locked(self) -> dict[str, int]:
+        """Ground truth: per connector, in how many trials it ended locked in its holder (``sim`` trials only)."""
+        out: dict[str, int] = {}
+        for t in self.trials:
+            for branch, locked in t.truth.get("connectors_locked", {}).items():
+                out[branch] = out.get(branch, 0) + bool(locked)
+        return out
+
     def to_json(self) -> dict[str, Any]:
         n, k = len(self.trials), self.successes
         per_trial = [{"trial": t.trial, "seed": t.seed, "status": t.status, "sim_time": t.sim_time, "wall_time": t.wall_time,
-                      "ray_overhead": t.overhead, "log": t.log, "groups": t.groups, "recoveries": t.recoveries} for t in self.trials]
+                      "ray_overhead": t.overhead, "log": t.log, "groups": t.groups, "recoveries": t.recoveries, "truth": t.truth}
+                     for t in self.trials]
         return {"spec": self.spec, "backend": self.backend, "seed": self.seed, "trials": n, "successes": k, "success_rate": k / n,
                 "wilson95": list(wilson_interval(k, n)), "groups": self.groups(), "failures": self.failures(),
                 "failure_groups": self.failure_groups(), "recoveries": self.recoveries(), "per_trial": per_trial,
-                "times": self.times(), "wall_time": self.wall_time, "workers": self.workers, "ablate": self.ablate, "out_dir": self.out_dir}
+                "locked": self.locked(), "times": self.times(), "wall_time": self.wall_time, "workers": self.workers, "ablate": self.ablate, "out_dir": self.out_dir}
 
     def summary(self) -> Group:
         """The campaign as rich tables: outcome, groups, failures, recoveries, times."""
@@ -201,8 +215,11 @@ class CampaignResult:
                              for g, r in self.groups().items()]))
         parts.append(_table("failures", ("count", "node", "reason (one example)", "trials"),
                             [(str(g["count"]), g["node"], g["example"], _ids(g["trials"])) for g in self.failure_groups()]))
-        parts.append(_table("recoveries", ("node", "ran", "rescued"),
-                            [(name, f"{r['ran']}/{n}", str(r["rescued"])) for name, r in self.recoveries().items()]))
+        parts.append(_table("recoveries", ("node", "ran", "succeeded", "rescued the trial"),
+                            [(name, f"{r['ran']}/{n}", str(r["succeeded"]), str(r["rescued"])) for name, r in self.recoveries().items()]))
+        if any(t.truth for t in self.trials):
+            parts.append(_table("ground truth (the simulator's, never seen by the tree): connectors locked at the end",
+                                ("connector", "locked"), [(b, f"{c}/{n}") for b, c in self.locked().items()]))
         return Group(*parts)
 
 
@@ -234,7 +251,11 @@ def run_trial(job: TrialJob) -> dict[str, Any]:
         if job.ablate:
             spec = ablate_recovery(spec)
         faults = tactree.load_faults(job.faults) if job.faults else None
-        result = tactree.run(spec, backend=job.backend, seed=job.seed, log=job.log, faults=faults).to_json()
+        world = create_backend(job.backend, spec, job.seed, faults)
+        result = tactree.run(spec, backend=world, seed=job.seed, log=job.log).to_json()
+        truth = getattr(world, "truth", None)
+        if truth is not None:  # the simulator's ground truth, for the table only: the tree never saw it
+            result["truth"] = truth.audit()
     except Exception as exc:
         result = _broken(failure_reason(exc))
     return {"result": result, "worker_time": time.perf_counter() - start}

@@ -131,5 +131,5 @@ def test_a_campaign_joins_a_ray_cluster_with_address(ray_head: str, write_spec: 
     assert proc.returncode == 0, proc.stderr
     data = json.loads(out.read_text(encoding="utf-8"))
     assert (data["trials"], data["successes"], data["workers"]) == (2, 2, 1)  # the head's one CPU
-    assert data["recoveries"] == {SETTLE: {"ran": 2, "rescued": 2}}
+    assert data["recoveries"] == {SETTLE: {"ran": 2, "succeeded": 2, "rescued": 2}}
     assert all(Path(t["log"]).is_file() for t in data["per_trial"])

@@ -103,7 +103,7 @@ def test_failures_are_grouped_by_node_and_reason_pattern_and_recoveries_counted(
     (slips, timeouts) = result.failure_groups()
     assert (slips["count"], slips["pattern"], slips["example"], slips["trials"]) == (2, "slipped at # N", "slipped at 31.2 N", [1, 2])
     assert (timeouts["count"], timeouts["node"]) == (1, "sequence › Open")
-    assert result.recoveries() == {"sequence › Settle": {"ran": 4, "rescued": 1}}  # failed trials' runs rescued nothing
+    assert result.recoveries() == {"sequence › Settle": {"ran": 4, "succeeded": 1, "rescued": 1}}  # failed trials' runs rescued nothing
     assert result.groups() == {"first": {"trials": 5, "successes": 2}, "second": {"trials": 2, "successes": 2}}  # only trials it ran in
     data = result.to_json()
     assert (data["successes"], data["success_rate"]) == (2, 0.4)
@@ -149,7 +149,7 @@ def test_a_dryrun_campaign_counts_the_rescues_and_logs_every_trial(local_ray: No
     assert JSON_KEYS <= set(data) and all(TRIAL_KEYS <= set(t) for t in data["per_trial"])
     assert (data["trials"], data["successes"], data["workers"], data["ablate"]) == (3, 3, 2, False)
     assert data["wilson95"] == pytest.approx(list(wilson_interval(3, 3)))
-    assert data["recoveries"] == {SETTLE: {"ran": 3, "rescued": 3}}
+    assert data["recoveries"] == {SETTLE: {"ran": 3, "succeeded": 3, "rescued": 3}}
     assert data["groups"] == {"Open or settle": {"trials": 3, "successes": 3}, "Rest": {"trials": 3, "successes": 3}}
     assert [(t["trial"], t["seed"]) for t in data["per_trial"]] == [(0, 5), (1, 6), (2, 7)]
     assert sorted(p.name for p in (tmp_path / "logs").iterdir()) == ["trial-000-s5.mcap", "trial-001-s6.mcap", "trial-002-s7.mcap"]
@@ -177,3 +177,9 @@ def test_a_short_sim_campaign_of_the_lu11_placement(local_ray: None, tmp_path: P
     assert list(data["groups"]) == ["Place LU11 connector"]
     for t in data["per_trial"]:
         assert read_log(t["log"]).result["status"] == t["status"]
+    # the simulator's ground truth rides along for the table: a reported success is a locked connector here
+    assert data["locked"].keys() == {"MO6", "LU11", "LU10"}
+    for t in data["per_trial"]:
+        assert t["truth"]["connectors_locked"]["LU11"] == (t["status"] == "SUCCESS")
+        assert not t["truth"]["connectors_locked"]["MO6"]
+    assert data["locked"]["LU11"] == data["successes"]
