@@ -7,10 +7,13 @@ indicator rises when the housing meets resistance — the tabs giving way and
 the seat, but also a holder edge the housing landed on when the holder is
 not where the CAD says (the first failure mode of §3.4.2). A rise well
 short of the seat depth is such a landing and fails at once. A rise near it
-still does not prove locking: after pushing on to just past the seat a short *pull test* follows, lifting the connector
-by ``pull_test`` while watching the wrist force along the axis. Latched
-tabs hold it and the tension (beyond the weight read while it hung free)
-grows past ``pull_force``; a housing lying on an edge comes up freely. Both numbers are reported in the reason either way.
+still does not prove locking. The fingers let go for a moment (held by
+the stiff arm, a latch plate still on the tab ridges stays there; free, the
+tabs snap it home, as they do when the thesis's procedure releases it),
+take it again, and a short *pull test* lifts it by ``pull_test`` while
+watching the wrist force along the axis: latched tabs hold it and the
+tension grows past ``pull_force``; a housing lying on an edge comes up
+freely. Both numbers are reported in the reason either way.
 """
 
 from __future__ import annotations
@@ -23,7 +26,7 @@ from tactree.backend import Arm, Pose
 from tactree.errors import SkillFailure
 from tactree.skills.base import Program, SkillBehaviour
 
-__all__ = ["InsertionLimits", "insert_at", "insertion_frames"]
+__all__ = ["RELEASE_GAP", "InsertionLimits", "insert_at", "insertion_frames"]
 
 SETTLE = 0.2
 """Wait before the pad's rest position is taken, so the carried branch stops swinging [s]."""
@@ -33,10 +36,10 @@ DEBOUNCE = 0.06
 """How long the indicator must stay above its threshold to count, so one noisy frame does not end the insertion [s]."""
 EARLY_RISE = 4e-3
 """An indicator rise this far short of the seat means the housing landed on the holder, not in it [m]."""
-OVERTRAVEL = 1.0e-3
-"""Push on past the indicator's rise, and past the nominal seat, so the tab hooks snap over the latch plate before the pull test [m]."""
-PUSH_FORCE = 0.8
-"""That push stops at this fraction of the slip force, so the connector does not slide between the fingers."""
+RELEASE_GAP = 0.004
+"""How much wider than the connector the fingers open to let go of it before the pull test [m]."""
+RELEASE_SPEED = 0.05
+"""Finger speed of the release and re-grasp before the pull test [m/s]."""
 PULL_SPEED = 0.004
 """Lift speed of the pull test [m/s]."""
 
@@ -51,6 +54,9 @@ class InsertionLimits:
     slip_force: float
     seat_depth: float
     """Travel from the insertion start to the locked pose (the holder's ``seat_depth``)."""
+    release_width: float
+    """Opening that lets go of the connector between the rise and the pull test [m]."""
+    grip_force: float
     verify: bool
     """Check the landing depth and pull-test after the rise; off, the indicator alone decides (the thesis procedure)."""
     pull_test: float
@@ -78,7 +84,6 @@ def insert_at(node: SkillBehaviour, arm: Arm, gripper: str, start: Pose, axis: n
         perception.indicator(gripper)
         yield None
     perception.indicator(gripper).tare(frames=REST_FRAMES)  # the rest position of Eq. 3.1, averaged over the frames
-    free_pull = float(np.dot(arm.wrench().force, axis))
     begin = np.asarray(arm.pose().p_world)
     insertion = node.send(arm.move_linear(tuple(axis), limits.speed, limits.max_travel))
     peak = value = travel = 0.0
@@ -107,20 +112,19 @@ def insert_at(node: SkillBehaviour, arm: Arm, gripper: str, start: Pose, axis: n
     if travel < limits.seat_depth - EARLY_RISE:
         # Pushing on into a hard stop would only squeeze the housing out of position between the fingers.
         raise SkillFailure(f"landed on the holder: {seen} of the {limits.seat_depth * 1e3:.1f} mm to the seat")
-    # Push on to a little past the nominal seat (at least OVERTRAVEL), so the tab hooks snap over the latch plate,
-    # but stop short of the slip force: the indicator often rises while the tabs are still on the plate's edge.
-    push = node.send(arm.move_linear(tuple(axis), PULL_SPEED, max(OVERTRAVEL, limits.seat_depth + OVERTRAVEL - travel)))
-    while not push.done:
-        if arm.wrench().force_norm >= PUSH_FORCE * limits.slip_force:
-            push.cancel()
-            break
-        yield None
-    yield node.sleep(0.1)
+    # Let go so the tabs can snap the housing home (held by the stiff arm, a plate still on the tab ridges stays
+    # there), then take it again for the pull test.
+    hand = node.ctx.backend.grippers[gripper]
+    yield hand.move(limits.release_width, RELEASE_SPEED, limits.grip_force)
+    yield node.sleep(SETTLE)
+    yield hand.move(0.0, RELEASE_SPEED, limits.grip_force)
+    yield node.sleep(SETTLE)
+    seated = float(np.dot(arm.wrench().force, axis))
     pull = node.send(arm.move_linear(tuple(-axis), PULL_SPEED, limits.pull_test))
     held = 0.0
     while True:
-        # tension: the held connector pulling the tool back along the insertion axis, beyond its free-hanging weight
-        held = max(held, float(np.dot(arm.wrench().force, axis)) - free_pull)
+        # tension: the held connector pulling the tool back along the insertion axis, from where it rested seated
+        held = max(held, float(np.dot(arm.wrench().force, axis)) - seated)
         if held >= limits.pull_force:
             pull.cancel()
             return f"{seen}, latched: pull test {held:.1f} N"
