@@ -1,7 +1,7 @@
 """Insertion with its pull test and the search recovery, on the real simulated cell (§3.4.1–3.4.2).
 
 A holder moved off its CAD pose is the first failure mode of §3.4.2: the housing lands on a tab, the
-indicator rises anyway, and only the pull test tells the connector did not latch. The recovery
+indicator rises anyway, and only the landing depth or the pull test tells the connector did not latch. The recovery
 (`insert_connector`) must then find the seat with its search pattern; the ground truth checks both.
 """
 
@@ -9,8 +9,6 @@ from __future__ import annotations
 
 import textwrap
 from pathlib import Path
-
-import pytest
 
 import tactree
 from tactree.skills.insert_connector import search_offsets
@@ -38,6 +36,8 @@ tree:
       name: Search LU11
       connector: LU11
       indicator_threshold: 0.20
+      search_step: 1.5mm
+      recovery: true
 """
 
 
@@ -66,13 +66,13 @@ def test_a_moved_holder_fails_the_pull_test_without_recovery(tmp_path: Path) -> 
     result, locked = _run(tmp_path, PLACE, (0.0, 4.0))
     assert result.status == "FAILURE"
     assert result.failure is not None and result.failure.node == "Place LU11"
-    assert "not latched: pull test" in result.failure.reason, result.failure.reason
+    assert result.failure.reason.startswith(("landed on the holder: indicator", "not latched: pull test")), result.failure.reason
     assert not locked
 
 
-@pytest.mark.parametrize("shift", [(0.0, 4.0), (0.0, 2.0)])
-def test_the_search_recovery_latches_a_connector_whose_holder_moved(tmp_path: Path, shift: tuple[float, float]) -> None:
-    result, locked = _run(tmp_path, WITH_RECOVERY, shift)
+def test_the_search_recovery_latches_a_connector_whose_holder_moved(tmp_path: Path) -> None:
+    result, locked = _run(tmp_path, WITH_RECOVERY, (-2.0, 4.0))
     assert result.status == "SUCCESS", result.failure
+    assert result.recoveries == {"selector › guards Search LU11 › Search LU11": {"ran": True, "succeeded": True}}
     assert locked
     assert result.commands_left_after_halt == 0
