@@ -69,8 +69,6 @@ class HolderGeometry:
     """Tab slide damping [N s/m]."""
     base_depth: float = 0.03
     """From the origin down to the board surface the holder's base block stands on."""
-    wire_side_open: bool = False
-    """Leave the -y side without wall, chamfer or base overhang, for wires leaving the housing there."""
 
     @property
     def tab_stiffness(self) -> float:
@@ -202,16 +200,11 @@ def add_holder(parent: mujoco.MjsBody, name: str, pos: Sequence[float], quat: Se
     t, travel = lead + 0.001, 1.3 * d
     ox, oy = hx + c, hy + c
     px = ox + lead + travel + 0.001  # the tab posts' inner faces, clear of the fully deflected tabs
-    # With ``wire_side_open`` the -y side has no wall and the base ends flush with the housing, so wires
-    # leaving there drop past it to the board.
-    y_low = -hy if g.wire_side_open else -oy - t
-    _box(body, "/base", (-px - 0.002, y_low, -g.base_depth), (px + 0.002, oy + t, -hz), g.friction)
+    _box(body, "/base", (-px - 0.002, -oy - t, -g.base_depth), (px + 0.002, oy + t, -hz), g.friction)
     chamfer = [(0.0, wall_top), (lead, wall_top), (lead, wall_top + lead)]
     for axis, (o, other) in enumerate(((ox, oy + t), (oy, ox))):
         mesh = _prism(child, f"/chamfer_{'xy'[axis]}", [(o + u, z) for u, z in chamfer], other)
         for sign, side in ((1, "pos"), (-1, "neg")):
-            if axis == 1 and sign < 0 and g.wire_side_open:
-                continue
             lo = [-other, -other, -hz]
             hi = [other, other, wall_top]
             lo[axis], hi[axis] = (o, o + t) if sign > 0 else (-o - t, -o)

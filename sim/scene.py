@@ -176,8 +176,7 @@ def _add_fixtures(spec: mujoco.MjSpec, world: mujoco.MjsBody, cell: Cell, sample
         plate_centre = pos + rot @ np.array([BACK_SHELL / 2, 0, -conn.length / 2 + PLATE_HEIGHT / 2])
         geometry = HolderGeometry(housing_half=(conn.width / 2 + LATCH_LIP, conn.depth / 2 + BACK_SHELL / 2, PLATE_HEIGHT / 2), seat_depth=0.0015,
                                   tab_force=holder.tab_force, lead_in=0.001, ramp_angle=32.0, friction=0.08,
-                                  base_depth=float(plate_centre[2] - cell.board.height), tab_damping=tab_damping,
-                                  wire_side_open=False)
+                                  base_depth=float(plate_centre[2] - cell.board.height), tab_damping=tab_damping)
         add_holder(world, name, plate_centre, quat_from_matrix(rot @ rot_z(np.pi / 2)), geometry)
         for geom in spec.geoms:  # the holder's wire slot: wires pass it, parts and fingers do not
             if geom.name.startswith(f"{name}/"):

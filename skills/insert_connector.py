@@ -7,8 +7,8 @@ runs out) without latching. This skill starts where a failed PC left off —
 the connector still between the fingers — lifts it clear, and tries the
 insertion of :mod:`tactree.skills.insertion` at points of a square spiral
 around the nominal pose (the nominal pose itself first), ``search_step``
-apart, up to ``search_rings`` rings out, until one latches. Each attempt's
-outcome is kept so the final reason lists what every point saw.
+apart, up to ``search_rings`` rings out, until one latches. If none does,
+the reason gives how many points were tried and what the last one saw.
 """
 
 from __future__ import annotations
