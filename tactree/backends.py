@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Any, Literal, TypeVar
+from typing import TYPE_CHECKING, Literal, TypeVar
 
 from pydantic import BaseModel
 
@@ -14,6 +14,9 @@ from tactree.trees.modelcheck import validate_located
 from tactree.trees.source import Located
 
 __all__ = ["BACKENDS", "BackendName", "DEFAULT_BACKEND", "create_backend"]
+
+if TYPE_CHECKING:
+    from tactree.sim.faults import SimFaults
 
 M = TypeVar("M", bound=BaseModel)
 BackendName = Literal["dryrun", "sim", "ros2"]
@@ -34,10 +37,10 @@ def create_backend(name: str, spec: Spec, seed: int | None = None, faults: Locat
             from tactree.sim.backend import SimBackend
         except Exception as exc:  # MuJoCo missing, or its GL backend (MUJOCO_GL) unusable
             raise BackendError(f"backend `sim` needs MuJoCo: {exc}") from exc
-        from tactree.sim.faults import SimFaults
+        from tactree.sim.faults import SimFaults, shift_targets
 
         sim_faults = _checked(SimFaults, block)
-        _check_shift_targets(spec, sim_faults, block)
+        _check_shift_targets(shift_targets(spec.cell), sim_faults, block)
         return SimBackend(spec.cell, sim_faults, seed)
     if name == "ros2":
         try:
@@ -48,11 +51,10 @@ def create_backend(name: str, spec: Spec, seed: int | None = None, faults: Locat
     raise BackendError(f"unknown backend `{name}`; choose one of {', '.join(BACKENDS)}")
 
 
-def _check_shift_targets(spec: Spec, faults: Any, block: Located | None) -> None:
-    """``faults.shift`` may only name the cell's holders, clips and branches."""
+def _check_shift_targets(known: set[str], faults: SimFaults | None, block: Located | None) -> None:
+    """``faults.shift`` may only name ``known`` bodies; an unknown one is an error at its key in ``block``."""
     if faults is None or block is None:
         return
-    known = {*spec.cell.holders, *spec.cell.clips, *spec.cell.branches}
     diags = Diagnostics()
     shift = block.value.get("shift") if block.is_map else None
     for name in faults.shift:

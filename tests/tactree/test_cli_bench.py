@@ -108,8 +108,8 @@ def _end_session(sid: int, grace: float = 2.0) -> None:
 @pytest.fixture(scope="module")
 def ray_head() -> Iterator[str]:
     """The address of a one-CPU Ray head started for this module."""
-    if not RAY.exists() or not Path("/proc/self/stat").exists():
-        pytest.skip("needs the venv's `ray` script and /proc")
+    assert RAY.exists(), f"{RAY}: the `ray` script comes with the project's dependencies"
+    assert Path("/proc/self/stat").exists(), "the Ray head's processes are found through /proc"
     port = _free_port()
     temp = tempfile.mkdtemp(prefix="tactree-ray-", dir="/tmp")
     cmd = [str(RAY), "start", "--head", "--port", str(port), "--num-cpus", "1", "--include-dashboard=false", "--disable-usage-stats",
