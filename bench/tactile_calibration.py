@@ -40,25 +40,14 @@ def _cell():  # noqa: ANN202 - the Cell type
 
 def sensitivity(branch: str, seed: int) -> tuple[list[float], float | None]:
     """‖I_c‖ [mm] at 5…25 N of pull, and the pull [N] at which the connector slipped (None: held to 40 N)."""
-    from tactree.backend import CommandStatus, Pose
     from tactree.perception.tactile_indicator import centroid, indicator_norm
     from tactree.sim.backend import SimBackend
+    from tactree.sim.scripted import hold_connector
 
     cell = _cell()
     b = SimBackend(cell, seed=seed)
     arm, gripper = b.arms["left"], b.grippers["left"]
-
-    def run(cmd: object) -> None:
-        while cmd.status is CommandStatus.RUNNING:  # type: ignore[attr-defined]
-            b.step(TICK)
-
-    conn = cell.connector(branch)
-    grasp = np.asarray(cell.branches[branch].warehouse.xyz) + [0.0, 0.0, conn.grasp_height]
-    run(gripper.move(conn.width + 0.02, 0.1, 20.0))
-    run(arm.move_to(Pose(tuple(grasp + [0, 0, 0.05])), 0.25))
-    run(arm.move_to(Pose(tuple(grasp)), 0.25))
-    run(gripper.move(0.0, 0.05, 20.0))
-    run(arm.move_to(Pose(tuple(grasp + [0, 0, 0.06])), 0.25))
+    hold_connector(b, branch, tick=TICK)
     for _ in range(10):
         b.step(TICK)
     rest = centroid(gripper.tactile())

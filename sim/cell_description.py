@@ -158,6 +158,10 @@ class Cell(_Strict):
     def connector(self, branch: str) -> ConnectorType:
         return self.connector_types[self.branches[branch].connector_type]
 
+    def shift_targets(self) -> set[str]:
+        """The names ``faults.shift`` may aim at: the cell's holders, clips and branches."""
+        return {*self.holders, *self.clips, *self.branches}
+
     def holder_for(self, branch: str) -> Holder:
         """The holder that receives ``branch``'s connector."""
         for holder in self.holders.values():
@@ -186,7 +190,8 @@ def load_cell(path: Path, diags: Diagnostics, shown_as: str | None = None) -> Ce
 
 
 def _check_references(cell: Cell, node: Located, diags: Diagnostics) -> bool:
-    """Branches must name a known connector type, holders a known branch; errors at the reference."""
+    """Branches must name a known connector type, holders a known branch, the cell's ``faults.shift`` its own
+    bodies; errors at the reference."""
     ok = True
     refs = (("branches", "connector_type", cell.connector_types, "connector type"), ("holders", "branch", cell.branches, "branch"))
     for section, key, known, noun in refs:
@@ -194,5 +199,12 @@ def _check_references(cell: Cell, node: Located, diags: Diagnostics) -> bool:
             ref = entry.value[key]
             if ref.value not in known:
                 diags.error(ref.loc, f"{section}.{name}.{key}", f"unknown {noun} `{ref.value}`" + did_you_mean(str(ref.value), known))
+                ok = False
+    if cell.faults is not None:  # the cell's own default faults may aim `shift` only at its own bodies
+        for name in cell.faults.shift:
+            if name not in cell.shift_targets():
+                shift = node.value["faults"].value["shift"]
+                diags.error(shift.key_loc(name), f"faults.shift.{name}", f"the cell has no holder, clip or branch `{name}`"
+                            + did_you_mean(name, cell.shift_targets()))
                 ok = False
     return ok

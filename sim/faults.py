@@ -24,7 +24,7 @@ from tactree.trees.units import AngleDeg, Force, LengthMM
 if TYPE_CHECKING:
     from tactree.sim.cell_description import Cell
 
-__all__ = ["PoseError", "SimFaults", "FaultSample", "sample_faults", "shift_targets"]
+__all__ = ["PoseError", "SimFaults", "FaultSample", "sample_faults"]
 
 TAXELS = TAXEL_ROWS * TAXEL_COLS
 
@@ -91,11 +91,6 @@ def _multiplier(rng: np.random.Generator, sigma: float) -> float:
     return float(np.clip(rng.normal(1.0, sigma), 0.1, 3.0)) if sigma > 0 else 1.0
 
 
-def shift_targets(cell: Cell) -> set[str]:
-    """The names ``faults.shift`` may aim at: the cell's holders, clips and branches."""
-    return {*cell.holders, *cell.clips, *cell.branches}
-
-
 def sample_faults(faults: SimFaults, cell: Cell, rng: np.random.Generator) -> FaultSample:
     """Draw every random quantity of ``faults`` for ``cell`` in a fixed order (so a seed fixes the draw).
 
@@ -110,7 +105,7 @@ def sample_faults(faults: SimFaults, cell: Cell, rng: np.random.Generator) -> Fa
     for name, (dx, dy, dyaw) in faults.shift.items():
         key = next((f"{prefix}:{name}" for prefix, names, _ in groups if name in names), None)
         if key is None:
-            known = sorted(shift_targets(cell))
+            known = sorted(cell.shift_targets())
             raise ValueError(f"faults.shift: the cell has no holder, clip or branch `{name}` (known: {', '.join(known)})")
         xy, yaw = offsets[key]
         offsets[key] = (xy + np.array([dx * 1e-3, dy * 1e-3, 0.0]), yaw + np.radians(dyaw))

@@ -13,7 +13,11 @@ tabs snap it home, as they do when the thesis's procedure releases it),
 take it again, and a short *pull test* lifts it by ``pull_test`` while
 watching the wrist force along the axis: latched tabs hold it and the
 tension grows past ``pull_force``; a housing lying on an edge comes up
-freely. Both numbers are reported in the reason either way.
+freely. The tension counts from the unloaded wrist, not from the force
+before the lift: a housing jammed short of its seat is still pressed into
+it by the arm, and relieving that push reads like a pull (it let jammed
+housings pass as latched). Both numbers are reported in the reason either
+way.
 """
 
 from __future__ import annotations
@@ -119,7 +123,10 @@ def insert_at(node: SkillBehaviour, arm: Arm, gripper: str, start: Pose, axis: n
     yield node.sleep(SETTLE)
     yield hand.move(0.0, RELEASE_SPEED, limits.grip_force)
     yield node.sleep(SETTLE)
-    seated = float(np.dot(arm.wrench().force, axis))
+    # Tension counts from the unloaded wrist (tared empty; a hanging part only adds its weight): a housing the arm
+    # still presses into a hard stop pushes the tool back, and relieving that push at the start of the lift is no
+    # tension (it made housings jammed on a tab pass the test).
+    seated = max(0.0, float(np.dot(arm.wrench().force, axis)))
     pull = node.send(arm.move_linear(tuple(-axis), PULL_SPEED, limits.pull_test))
     held = 0.0
     while True:

@@ -27,7 +27,12 @@ from tactree.skills.insertion import RELEASE_GAP, InsertionLimits, insert_at, in
 from tactree.trees.refs import BranchName
 from tactree.trees.units import Force, Length, LengthMM, Velocity
 
-__all__ = ["PlaceConnector", "PlaceConnectorParams"]
+__all__ = ["PlaceConnector", "PlaceConnectorParams", "PULL_FORCE"]
+
+PULL_FORCE = 8.0
+"""Default tension that proves latching [N]. On the simulated holders latched tabs hold more than 15 N within the
+3 mm pull, while a housing jammed 2–7 mm short of its seat on a tab or a pocket edge gives way at 0.9–1.5 N
+(holder-offset grid in docs/benchmarks.md); 8 N keeps clear of both and of the 28 N slip."""
 
 
 class InsertionParams(MotionParams):
@@ -41,7 +46,7 @@ class InsertionParams(MotionParams):
     grip_force: GripForce = 20.0
     verify: bool = Field(True, description="prove latching: fail a rise far short of the seat, then pull-test (false: the indicator alone, as in the thesis)")
     pull_test: Annotated[Length, Field(gt=0, le=0.01, description="lift of the pull test that proves the tabs latched")] = 3e-3
-    pull_force: Annotated[Force, Field(gt=0, le=28, description="tension during the pull test that proves latching")] = 3.0
+    pull_force: Annotated[Force, Field(gt=0, le=28, description="tension during the pull test that proves latching")] = PULL_FORCE
     arm: ArmName = "left"
 
     def limits(self, seat_depth: float, connector_width: float) -> InsertionLimits:

@@ -37,10 +37,10 @@ def create_backend(name: str, spec: Spec, seed: int | None = None, faults: Locat
             from tactree.sim.backend import SimBackend
         except Exception as exc:  # MuJoCo missing, or its GL backend (MUJOCO_GL) unusable
             raise BackendError(f"backend `sim` needs MuJoCo: {exc}") from exc
-        from tactree.sim.faults import SimFaults, shift_targets
+        from tactree.sim.faults import SimFaults
 
         sim_faults = _checked(SimFaults, block)
-        _check_shift_targets(shift_targets(spec.cell), sim_faults, block)
+        _check_shift_targets(spec.cell.shift_targets(), sim_faults, block)
         return SimBackend(spec.cell, sim_faults, seed)
     if name == "ros2":
         try:

@@ -14,7 +14,6 @@ import numpy as np
 import pytest
 
 import tactree.sim  # noqa: F401  (sets MUJOCO_GL before mujoco is imported)
-from tactree.backend import CommandStatus, Pose
 from tactree.context import RunContext
 from tactree.registry import default_registry
 from tactree.sim.cell_description import DEFAULT_CELL, load_cell
@@ -28,22 +27,12 @@ BRANCH = "LU11"
 def pull_test() -> list[tuple[float, float, bool]]:
     """(pull [N], connector travel in the fingers [m], slip_detected) at every tick of the pull."""
     from tactree.sim.backend import SimBackend
+    from tactree.sim.scripted import hold_connector
 
     cell = load_cell(DEFAULT_CELL, Diagnostics())
     backend = SimBackend(cell, seed=0)
-    arm, gripper = backend.arms["left"], backend.grippers["left"]
-
-    def finish(command: object) -> None:
-        while command.status is CommandStatus.RUNNING:  # type: ignore[attr-defined]
-            backend.step(TICK)
-
-    conn = cell.connector(BRANCH)
-    grasp = np.asarray(cell.branches[BRANCH].warehouse.xyz) + [0.0, 0.0, conn.grasp_height]
-    finish(gripper.move(conn.width + 0.02, 0.1, 20.0))
-    finish(arm.move_to(Pose(tuple(grasp + [0.0, 0.0, 0.05])), 0.25))
-    finish(arm.move_to(Pose(tuple(grasp)), 0.25))
-    finish(gripper.move(0.0, 0.05, 20.0))
-    finish(arm.move_to(Pose(tuple(grasp + [0.0, 0.0, 0.06])), 0.25))
+    arm = backend.arms["left"]
+    hold_connector(backend, BRANCH, tick=TICK)
     info = default_registry().get("condition", "slip_detected")
     params, ctx = info.params.model_validate({}), RunContext(backend)
     body = backend.model.body(backend.scene.connectors[BRANCH]).id

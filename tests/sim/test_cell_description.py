@@ -105,6 +105,20 @@ def test_cell_faults_block_is_read_in_si_units(tmp_path):
     assert cell.faults.dead_taxels == 2
 
 
+def test_cell_faults_shift_must_aim_at_the_cells_own_bodies(tmp_path):
+    """The cell's own ``faults.shift`` is checked when the cell loads, at the unknown name (it was an internal error when the sim started)."""
+    text = DEFAULT_CELL.read_text(encoding="utf-8") + "faults: {shift: {holder_LU11: [1, 0, 0], holder_LU12: [2, 0, 0]}}\n"
+    path = tmp_path / "cell.yaml"
+    path.write_text(text, encoding="utf-8")
+    cell, errors = load(path)
+    assert cell is None
+    (error,) = errors
+    assert error.path == "faults.shift.holder_LU12"
+    assert error.message.startswith("the cell has no holder, clip or branch `holder_LU12`; did you mean")
+    line, col = position_of(path, "holder_LU12")
+    assert (error.loc.line, error.loc.col) == (line, col)
+
+
 def test_specs_use_the_default_cell_when_none_is_named():
     spec = tactree.load(TASK_SPECS / "fig3_14_lu11.yaml")
     assert spec.cell.name == "harness_3branch"

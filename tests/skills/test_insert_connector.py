@@ -70,8 +70,27 @@ def test_a_moved_holder_fails_the_pull_test_without_recovery(tmp_path: Path) -> 
     assert not locked
 
 
-def test_the_search_recovery_latches_a_connector_whose_holder_moved(tmp_path: Path) -> None:
+def test_a_housing_jammed_short_of_its_seat_fails_the_pull_test(tmp_path: Path) -> None:
+    """Holder 1 mm along the wires: the housing wedges on a pocket edge short of its seat, the indicator rises
+    2 mm before the seat depth, and it resists a light tug (about 1 N) before it lets go; the pull test must not call it latched."""
+    result, locked = _run(tmp_path, PLACE, (1.0, 0.0))
+    assert not locked
+    assert result.status == "FAILURE"
+    assert result.failure is not None and result.failure.reason.startswith("not latched: pull test"), result.failure.reason
+
+
+def test_the_search_never_claims_a_housing_the_arm_pressed_into_a_jam(tmp_path: Path) -> None:
+    """Holder (−2, 4) mm: one search point wedges the housing 4 mm high and the arm presses it there with 15 N.
+    Relieving that push at the start of the pull test once read as 8 N of tension and the search reported a lock
+    that was not there; tension now counts from the unloaded wrist, so the search fails and says so."""
     result, locked = _run(tmp_path, WITH_RECOVERY, (-2.0, 4.0))
+    assert not locked
+    assert result.status == "FAILURE"
+    assert result.failure is not None and result.failure.reason.startswith("no search point latched"), result.failure.reason
+
+
+def test_the_search_recovery_latches_a_connector_whose_holder_moved(tmp_path: Path) -> None:
+    result, locked = _run(tmp_path, WITH_RECOVERY, (-1.5, 3.0))
     assert result.status == "SUCCESS", result.failure
     assert result.recoveries == {"selector › guards Search LU11 › Search LU11": {"ran": True, "succeeded": True}}
     assert locked
