@@ -1,6 +1,6 @@
-"""Campaigns: what a run records about its recoveries and groups, the statistics, and real campaigns through Ray.
+"""Campaigns: what a run records about its recoveries and groups, and real campaigns through Ray.
 
-The recording and the statistics are checked without Ray. The campaigns
+The recording is checked without Ray (the statistics in test_campaign_result.py). The campaigns
 share one local Ray (a module fixture: starting Ray takes seconds), on the
 ``dryrun`` backend with a scripted fault that makes a selector's first child
 fail so its ``recovery: true`` second child rescues the run, and once on
@@ -18,7 +18,8 @@ import pytest
 
 import tactree
 from tactree.errors import TactreeError
-from tactree.trees.campaign import CampaignResult, Trial, reason_pattern, run_campaign, wilson_interval
+from tactree.trees.campaign import run_campaign
+from tactree.trees.campaign_result import wilson_interval
 from tactree.trees.logread import read_log
 from tests.conftest import TASK_SPECS
 
@@ -76,39 +77,6 @@ def test_groups_of_a_single_leaf_and_of_repeated_names(write_spec: WriteSpec) ->
 
 
 # -- statistics ----------------------------------------------------------------------
-
-
-def test_wilson_interval_on_known_values() -> None:
-    assert wilson_interval(24, 30) == pytest.approx((0.627, 0.905), abs=5e-4)
-    assert wilson_interval(0, 10) == pytest.approx((0.0, 0.2775), abs=5e-4)
-    assert wilson_interval(10, 10) == pytest.approx((0.7225, 1.0), abs=5e-4)
-
-
-def test_reason_patterns_drop_numbers_but_keep_names() -> None:
-    assert reason_pattern("hold guard force_below: 31.2 N > 28 N at t=3.25 s") == "hold guard force_below: # N > # N at t=# s"
-    assert reason_pattern("LU11 not latched: pull test 0.0 N < -3e-1 N") == "LU11 not latched: pull test # N < # N"
-
-
-def _trial(i: int, status: str, reason: str | None = None, rescued: bool = False) -> Trial:
-    failure = {"node": "Open", "path": "sequence › Open", "reason": reason} if reason else None
-    groups = {"first": "SUCCESS" if status == "SUCCESS" else "FAILURE", "second": status if status == "SUCCESS" else "NOT_RUN"}
-    return Trial(i, 10 + i, status, 1.0 + i, 0.1 * (i + 1), f"t{i}.mcap", 0.01, failure,
-                 {"sequence › Settle": {"ran": rescued or status != "SUCCESS", "succeeded": rescued}}, groups)
-
-
-def test_failures_are_grouped_by_node_and_reason_pattern_and_recoveries_counted() -> None:
-    trials = [_trial(0, "SUCCESS", rescued=True), _trial(1, "FAILURE", "slipped at 31.2 N"), _trial(2, "FAILURE", "slipped at 29 N"),
-              _trial(3, "FAILURE", "timed out after 5 s"), _trial(4, "SUCCESS")]
-    result = CampaignResult("s.yaml", "sim", 10, 2, False, "out", trials, 3.0)
-    (slips, timeouts) = result.failure_groups()
-    assert (slips["count"], slips["pattern"], slips["example"], slips["trials"]) == (2, "slipped at # N", "slipped at 31.2 N", [1, 2])
-    assert (timeouts["count"], timeouts["node"]) == (1, "sequence › Open")
-    assert result.recoveries() == {"sequence › Settle": {"ran": 4, "succeeded": 1, "rescued": 1}}  # failed trials' runs rescued nothing
-    assert result.groups() == {"first": {"trials": 5, "successes": 2}, "second": {"trials": 2, "successes": 2}}  # only trials it ran in
-    data = result.to_json()
-    assert (data["successes"], data["success_rate"]) == (2, 0.4)
-    assert data["failures"][0] == {"trial": 1, "seed": 11, "node": "sequence › Open", "reason": "slipped at 31.2 N", "log": "t1.mcap"}
-    assert data["times"]["sim_max"] == 5.0 and data["times"]["wall_mean"] == pytest.approx(0.3)
 
 
 def test_bad_input_is_refused_before_ray_starts(write_spec: WriteSpec) -> None:

@@ -1,0 +1,206 @@
+"""What a campaign adds up to: its trials, the success rate with its Wilson interval, per-group success,
+failures grouped by node and reason, recoveries, times and (on ``sim``) the simulator's ground truth beside
+what the trees reported; :meth:`CampaignResult.to_json` is ``tactree bench --json`` and
+:meth:`CampaignResult.summary` its table."""
+
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import dataclass, field
+from typing import Any
+
+from rich.console import Group
+from rich.table import Table
+
+__all__ = ["Trial", "CampaignResult", "wilson_interval", "reason_pattern"]
+
+
+@dataclass(frozen=True)
+class Trial:
+    """One finished trial as the driver saw it; times in seconds."""
+
+    trial: int
+    seed: int
+    status: str
+    sim_time: float
+    wall_time: float
+    log: str
+    overhead: float
+    """Ray's share of this trial: from submitting its task to holding its result, minus the
+    time the task's function ran in the worker (loading the spec, building the world, the
+    run and its log). It covers scheduling, worker start-up or reuse and shipping the job
+    and the result. No trial queues for a CPU (at most ``workers`` are in flight; on a
+    joined cluster with fewer free CPUs than that, the queueing counts here too), and each
+    of the two spans is read on one machine's clock, so it holds across machines."""
+    failure: dict[str, Any] | None = None
+    recoveries: dict[str, dict[str, bool]] = field(default_factory=dict)
+    groups: dict[str, str] = field(default_factory=dict)
+    truth: dict[str, Any] = field(default_factory=dict)
+    """The simulator's ground truth after the run (``sim`` only; see :meth:`~tactree.sim.truth.GroundTruth.audit`)."""
+
+
+def wilson_interval(k: int, n: int, z: float = 1.959963984540054) -> tuple[float, float]:
+    """The Wilson score interval of a success rate ``k / n`` (95 % for the default ``z``).
+
+    Unlike the normal approximation it stays inside [0, 1] and is not empty at k = 0 or k = n,
+    which matters for the small campaigns a simulation affords.
+    """
+    if n <= 0:
+        return (0.0, 1.0)
+    p = k / n
+    denom = 1 + z * z / n
+    centre = (p + z * z / (2 * n)) / denom
+    half = z / denom * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n))
+    return (max(0.0, centre - half), min(1.0, centre + half))
+
+
+_NUMBER = re.compile(r"(?<![A-Za-z_\d.])[-+]?\d+(?:\.\d+)?(?:[eE][-+]?\d+)?")
+
+
+def reason_pattern(reason: str) -> str:
+    """A failure reason with its numbers replaced by ``#`` (names such as ``LU11`` kept), to group alike failures."""
+    return _NUMBER.sub("#", reason)
+
+
+@dataclass
+class CampaignResult:
+    """The trials of a campaign and what they add up to; :meth:`to_json` is ``tactree bench --json``."""
+
+    spec: str
+    backend: str
+    seed: int
+    workers: int
+    ablate: bool
+    out_dir: str
+    trials: list[Trial]
+    wall_time: float
+
+    @property
+    def successes(self) -> int:
+        return sum(t.status == "SUCCESS" for t in self.trials)
+
+    def groups(self) -> dict[str, dict[str, int]]:
+        """Per direct child of the root: in how many trials it ran, and in how many it succeeded."""
+        out: dict[str, dict[str, int]] = {}
+        for t in self.trials:
+            for name, status in t.groups.items():
+                row = out.setdefault(name, {"trials": 0, "successes": 0})
+                row["trials"] += status != "NOT_RUN"
+                row["successes"] += status == "SUCCESS"
+        return out
+
+    def recoveries(self) -> dict[str, dict[str, int]]:
+        """Per recovery node: in how many trials it ran, succeeded (its branch went on), and rescued the trial
+        (it ran, succeeded and the whole trial succeeded)."""
+        out: dict[str, dict[str, int]] = {}
+        for t in self.trials:
+            for name, seen in t.recoveries.items():
+                row = out.setdefault(name, {"ran": 0, "succeeded": 0, "rescued": 0})
+                row["ran"] += seen["ran"]
+                row["succeeded"] += seen["ran"] and seen["succeeded"]
+                row["rescued"] += seen["ran"] and seen["succeeded"] and t.status == "SUCCESS"
+        return out
+
+    def failures(self) -> list[dict[str, Any]]:
+        """One row per failed trial: the failing node's path and the reason."""
+        rows = []
+        for t in self.trials:
+            if t.status != "SUCCESS":
+                f = t.failure or {}
+                rows.append({"trial": t.trial, "seed": t.seed, "node": f.get("path") or f.get("node", "?"),
+                             "reason": f.get("reason", "failed"), "log": t.log})
+        return rows
+
+    def failure_groups(self) -> list[dict[str, Any]]:
+        """The failures grouped by node and :func:`reason_pattern`, most frequent first, each with one example reason."""
+        groups: dict[tuple[str, str], dict[str, Any]] = {}
+        for f in self.failures():
+            key = (f["node"], reason_pattern(f["reason"]))
+            row = groups.setdefault(key, {"node": key[0], "pattern": key[1], "example": f["reason"], "count": 0, "trials": []})
+            row["count"] += 1
+            row["trials"].append(f["trial"])
+        return sorted(groups.values(), key=lambda g: -g["count"])
+
+    def times(self) -> dict[str, float]:
+        """Mean and max per trial [s] of run (sim) time, wall time of the run and Ray's overhead."""
+        out = {}
+        for key, values in (("sim", [t.sim_time for t in self.trials]), ("wall", [t.wall_time for t in self.trials]),
+                            ("overhead", [t.overhead for t in self.trials])):
+            out[f"{key}_mean"], out[f"{key}_max"] = sum(values) / len(values), max(values)
+        return out
+
+    def locked(self) -> dict[str, int]:
+        """Ground truth: per connector, in how many trials it ended locked in its holder (``sim`` trials only)."""
+        out: dict[str, int] = {}
+        for t in self.trials:
+            for branch, locked in t.truth.get("connectors_locked", {}).items():
+                out[branch] = out.get(branch, 0) + bool(locked)
+        return out
+
+    def all_locked(self) -> int | None:
+        """Ground truth: in how many trials every connector ended locked (``None`` without ground truth)."""
+        seen = [t.truth["connectors_locked"] for t in self.trials if "connectors_locked" in t.truth]
+        return sum(all(c.values()) for c in seen) if seen else None
+
+    def false_successes(self) -> list[int]:
+        """Trials the tree reported as a success although the ground truth has a connector not locked."""
+        return [t.trial for t in self.trials
+                if t.status == "SUCCESS" and not all(t.truth.get("connectors_locked", {}).values())]
+
+    def to_json(self) -> dict[str, Any]:
+        n, k = len(self.trials), self.successes
+        per_trial = [{"trial": t.trial, "seed": t.seed, "status": t.status, "sim_time": t.sim_time, "wall_time": t.wall_time,
+                      "ray_overhead": t.overhead, "log": t.log, "groups": t.groups, "recoveries": t.recoveries, "truth": t.truth}
+                     for t in self.trials]
+        return {"spec": self.spec, "backend": self.backend, "seed": self.seed, "trials": n, "successes": k, "success_rate": k / n,
+                "wilson95": list(wilson_interval(k, n)), "groups": self.groups(), "failures": self.failures(),
+                "failure_groups": self.failure_groups(), "recoveries": self.recoveries(), "per_trial": per_trial,
+                "locked": self.locked(), "all_locked": self.all_locked(), "false_successes": self.false_successes(), "times": self.times(), "wall_time": self.wall_time, "workers": self.workers, "ablate": self.ablate, "out_dir": self.out_dir}
+
+    def summary(self) -> Group:
+        """The campaign as rich tables: outcome, groups, failures, recoveries, times."""
+        n, k = len(self.trials), self.successes
+        lo, hi = wilson_interval(k, n)
+        head = Table(title=f"{self.spec} on {self.backend}{' without recovery' if self.ablate else ''}: {n} trials, seeds {self.seed}…"
+                           f"{self.seed + n - 1}", title_justify="left", show_header=False)
+        head.add_column()
+        head.add_column(overflow="fold")  # paths are copied from here: fold them, never cut them short
+        head.add_row("end-to-end success", f"{k}/{n} = {k / n:.1%}  (95 % Wilson {lo:.1%} – {hi:.1%})")
+        t = self.times()
+        head.add_row("per trial, run time", f"mean {t['sim_mean']:.2f} s, max {t['sim_max']:.2f} s")
+        head.add_row("per trial, wall time", f"mean {t['wall_mean']:.2f} s, max {t['wall_max']:.2f} s")
+        head.add_row("Ray overhead per trial", f"mean {t['overhead_mean']:.3f} s, max {t['overhead_max']:.3f} s")
+        head.add_row("campaign wall time", f"{self.wall_time:.1f} s on {self.workers} worker{'s' if self.workers != 1 else ''}")
+        head.add_row("logs", self.out_dir)
+        parts: list[Table] = [head]
+        parts.append(_table("groups (the root's children; of the trials each ran in)", ("group", "succeeded", "rate"),
+                            [(g, f"{r['successes']}/{r['trials']}", f"{r['successes'] / r['trials']:.1%}" if r["trials"] else "never ran")
+                             for g, r in self.groups().items()]))
+        parts.append(_table("failures", ("count", "node", "reason (one example)", "trials"),
+                            [(str(g["count"]), g["node"], g["example"], _ids(g["trials"])) for g in self.failure_groups()]))
+        parts.append(_table("recoveries", ("node", "ran", "succeeded", "rescued the trial"),
+                            [(name, f"{r['ran']}/{n}", str(r["succeeded"]), str(r["rescued"])) for name, r in self.recoveries().items()]))
+        if any(t.truth for t in self.trials):
+            false = self.false_successes()
+            rows = [(b, f"{c}/{n}") for b, c in self.locked().items()]
+            rows += [("every connector", f"{self.all_locked()}/{n}"),
+                     ("reported success, a connector not locked", f"{len(false)}" + (f" (trials {_ids(false)})" if false else ""))]
+            parts.append(_table("ground truth (the simulator's, never seen by the tree): connectors locked at the end",
+                                ("connector", "locked"), rows))
+        return Group(*parts)
+
+
+def _table(title: str, columns: tuple[str, ...], rows: list[tuple[str, ...]]) -> Table:
+    table = Table(title=title, title_justify="left", show_edge=False)
+    for c in columns:
+        table.add_column(c, overflow="fold")
+    for row in rows:
+        table.add_row(*row)
+    if not rows:
+        table.add_row("(none)", *[""] * (len(columns) - 1))
+    return table
+
+
+def _ids(trials: list[int], shown: int = 8) -> str:
+    return ", ".join(map(str, trials[:shown])) + (" …" if len(trials) > shown else "")
