@@ -4,11 +4,12 @@ Moves the LU11 holder by a grid of aimed offsets (``faults.shift``) and runs,
 for each, the thesis procedure (``place_connector`` alone with ``verify: false``:
 success when the indicator passes 0.20 mm) and the recovery subtree of the shipped specs
 (``place_with_recovery`` in ``task_specs/lib/harness_ops.yaml``: the pull
-test, then the search pattern). For every run it records what the tree said
+test, then the search pattern), stiff and with a compliant push (0.5 mm of
+sideways give per newton). For every run it records what the tree said
 and what really happened (the simulator's ground truth: is the connector
 latched in its holder), so the table shows three things side by side: how
 often the open-loop procedure *claims* success, how often that claim is
-true, and how often the guarded tree with recovery really locks it.
+true, and how often the guarded trees with recovery really lock it.
 
     .venv/bin/python bench/insertion_search.py [--x -2 0 2] [--y -4 -2 0 2 4] [--workers 2] [--json OUT.json]
 """
@@ -44,6 +45,9 @@ tree:
   with: {connector: LU11, threshold: 0.20}
 """
 
+COMPLIANT = GUARDED.replace("threshold: 0.20}", "threshold: 0.20, compliance: 0.5}")
+VARIANTS = (("open_loop", OPEN_LOOP), ("guarded", GUARDED), ("compliant", COMPLIANT))
+
 
 def one(args: tuple[str, str, float, float]) -> dict:
     """Run one (variant, offset) case in this process; returns what the tree said and the truth."""
@@ -72,16 +76,18 @@ def main() -> None:
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--json", type=Path)
     args = parser.parse_args()
-    cases = [(v, t, dx, dy) for dx in args.x for dy in args.y for v, t in (("open_loop", OPEN_LOOP), ("guarded", GUARDED))]
+    cases = [(v, t, dx, dy) for dx in args.x for dy in args.y for v, t in VARIANTS]
     with ProcessPoolExecutor(args.workers) as pool:
         rows = list(pool.map(one, cases))
-    print(f"{'dx mm':>6} {'dy mm':>6} | {'thesis PC says':>14} {'really locked':>13} | {'guarded+search':>14} {'really locked':>13} {'sim s':>6}")
+    print(f"{'dx mm':>6} {'dy mm':>6} | " + " | ".join(f"{v + ' says':>16} {'locked':>6}" for v, _ in VARIANTS))
     for dx in args.x:
         for dy in args.y:
-            o = next(r for r in rows if r["variant"] == "open_loop" and (r["dx_mm"], r["dy_mm"]) == (dx, dy))
-            g = next(r for r in rows if r["variant"] == "guarded" and (r["dx_mm"], r["dy_mm"]) == (dx, dy))
-            print(f"{dx:>6.1f} {dy:>6.1f} | {o['status']:>14} {str(o['locked']):>13} | {g['status']:>14} {str(g['locked']):>13} {g['sim_time']:>6.1f}")
-    for variant in ("open_loop", "guarded"):
+            cells = []
+            for v, _ in VARIANTS:
+                r = next(r for r in rows if r["variant"] == v and (r["dx_mm"], r["dy_mm"]) == (dx, dy))
+                cells.append(f"{r['status']:>16} {str(r['locked']):>6}")
+            print(f"{dx:>6.1f} {dy:>6.1f} | " + " | ".join(cells))
+    for variant, _ in VARIANTS:
         mine = [r for r in rows if r["variant"] == variant]
         claimed = sum(r["status"] == "SUCCESS" for r in mine)
         true = sum(r["status"] == "SUCCESS" and r["locked"] for r in mine)

@@ -18,6 +18,13 @@ before the lift: a housing jammed short of its seat is still pressed into
 it by the arm, and relieving that push reads like a pull (it let jammed
 housings pass as latched). Both numbers are reported in the reason either
 way.
+
+With ``compliance`` > 0 the push is compliant: re-planned every tick, it
+goes on along the axis at ``speed`` and sideways by ``compliance`` times the
+side force on the wrist (at most 2.5 mm), so a chamfer or a ramp that the
+housing meets off-centre steers it into the pocket instead of jamming it
+against a stiff arm (the uncertainty-aware insertion asked for in the
+thesis's conclusion). Zero keeps the thesis's stiff, straight push.
 """
 
 from __future__ import annotations
@@ -26,7 +33,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from tactree.backend import Arm, Pose
+from tactree.backend import Arm, Command, Pose
 from tactree.errors import SkillFailure
 from tactree.skills.base import Program, SkillBehaviour
 
@@ -46,6 +53,10 @@ RELEASE_SPEED = 0.05
 """Finger speed of the release and re-grasp before the pull test [m/s]."""
 PULL_SPEED = 0.004
 """Lift speed of the pull test [m/s]."""
+COMPLY_HORIZON = 0.04
+"""How far ahead in time each step of a compliant push reaches (it is re-planned every tick) [s]."""
+COMPLY_LIMIT = 0.0025
+"""Largest sideways give of a compliant push [m] (about the holders' lead-in plus a wall)."""
 
 
 @dataclass(frozen=True)
@@ -65,6 +76,8 @@ class InsertionLimits:
     """Check the landing depth and pull-test after the rise; off, the indicator alone decides (the thesis procedure)."""
     pull_test: float
     pull_force: float
+    compliance: float = 0.0
+    """Sideways give of the arm per newton of side force on the wrist while pushing [m/N] (0: stiff)."""
 
 
 def insertion_frames(holder_pose: Pose, axis: np.ndarray, grasp_height: float, seat_depth: float) -> tuple[Pose, Pose]:
@@ -93,7 +106,10 @@ def insert_at(node: SkillBehaviour, arm: Arm, gripper: str, start: Pose, axis: n
     peak = value = travel = 0.0
     above_since: float | None = None
     while True:
-        travel = float(np.linalg.norm(np.asarray(arm.pose().p_world) - begin))
+        travel = float(np.dot(np.asarray(arm.pose().p_world) - begin, axis))
+        if limits.compliance > 0 and travel < limits.max_travel:
+            insertion.cancel()
+            insertion = node.send(_compliant_step(arm, begin, axis, travel, limits))
         value = perception.indicator(gripper).value
         force = arm.wrench().force_norm
         if value >= limits.indicator_threshold:
@@ -107,7 +123,7 @@ def insert_at(node: SkillBehaviour, arm: Arm, gripper: str, start: Pose, axis: n
         if force >= limits.slip_force:
             insertion.cancel()
             raise SkillFailure(f"force {force:.1f} N reached the slip limit {limits.slip_force:.1f} N after {travel * 1e3:.1f} mm")
-        if insertion.done:
+        if travel >= limits.max_travel or (limits.compliance == 0 and insertion.done):
             raise SkillFailure(f"indicator {peak * 1e3:.2f} mm < {limits.indicator_threshold * 1e3:.2f} mm after {travel * 1e3:.1f} mm travel")
         yield None
     seen = f"indicator {value * 1e3:.2f} mm after {travel * 1e3:.1f} mm"
@@ -138,3 +154,20 @@ def insert_at(node: SkillBehaviour, arm: Arm, gripper: str, start: Pose, axis: n
         if pull.done:
             raise SkillFailure(f"not latched: pull test {held:.1f} N < {limits.pull_force:.1f} N over {limits.pull_test * 1e3:.1f} mm ({seen})")
         yield None
+
+
+def _compliant_step(arm: Arm, begin: np.ndarray, axis: np.ndarray, travel: float, limits: InsertionLimits) -> Command:
+    """The next stretch of a compliant push: on along ``axis`` at ``limits.speed`` for :data:`COMPLY_HORIZON`, and
+    sideways to where the side force on the wrist says the housing wants to go (``compliance`` × force, at most
+    :data:`COMPLY_LIMIT`), so a chamfer or a tab ramp that meets it guides it in instead of jamming it against a
+    stiff arm."""
+    here = np.asarray(arm.pose().p_world)
+    force = np.asarray(arm.wrench().force)
+    side = force - np.dot(force, axis) * axis
+    give = np.clip(limits.compliance * side, -COMPLY_LIMIT, COMPLY_LIMIT)
+    goal = begin + axis * min(travel + limits.speed * COMPLY_HORIZON, limits.max_travel) + give
+    step = goal - here
+    length = float(np.linalg.norm(step))
+    if length < 1e-7:
+        return arm.move_linear(tuple(axis), limits.speed, 1e-7)
+    return arm.move_linear(tuple(step / length), length / COMPLY_HORIZON, length)

@@ -25,7 +25,7 @@ from tactree.skills.base import Program, SkillBehaviour, skill
 from tactree.skills.common import ArmName, GripForce, MotionParams, approach, retreat, set_gripper
 from tactree.skills.insertion import RELEASE_GAP, InsertionLimits, insert_at, insertion_frames
 from tactree.trees.refs import BranchName
-from tactree.trees.units import Force, Length, LengthMM, Velocity
+from tactree.trees.units import ComplianceMM, Force, Length, LengthMM, Velocity
 
 __all__ = ["PlaceConnector", "PlaceConnectorParams", "PULL_FORCE"]
 
@@ -47,11 +47,12 @@ class InsertionParams(MotionParams):
     verify: bool = Field(True, description="prove latching: fail a rise far short of the seat, then pull-test (false: the indicator alone, as in the thesis)")
     pull_test: Annotated[Length, Field(gt=0, le=0.01, description="lift of the pull test that proves the tabs latched")] = 3e-3
     pull_force: Annotated[Force, Field(gt=0, le=28, description="tension during the pull test that proves latching")] = PULL_FORCE
+    compliance: Annotated[ComplianceMM, Field(ge=0, le=5e-3, description="sideways give of the arm per newton of side force while pushing (bare mm/N; 0: stiff, as the thesis's arm)")] = 0.0
     arm: ArmName = "left"
 
     def limits(self, seat_depth: float, connector_width: float) -> InsertionLimits:
         return InsertionLimits(abs(self.vel_max) or 0.01, self.indicator_threshold, self.max_travel, self.slip_force, seat_depth,
-                               connector_width + RELEASE_GAP, self.grip_force, self.verify, self.pull_test, self.pull_force)
+                               connector_width + RELEASE_GAP, self.grip_force, self.verify, self.pull_test, self.pull_force, self.compliance)
 
 
 class PlaceConnectorParams(InsertionParams):

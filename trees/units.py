@@ -27,6 +27,7 @@ __all__ = [
     "LengthMM",
     "Velocity",
     "AngleDeg",
+    "ComplianceMM",
 ]
 
 UNITS: dict[str, tuple[str, dict[str, float]]] = {
@@ -35,6 +36,7 @@ UNITS: dict[str, tuple[str, dict[str, float]]] = {
     "length": ("m", {"m": 1.0, "cm": 1e-2, "mm": 1e-3}),
     "velocity": ("m/s", {"m/s": 1.0, "mm/s": 1e-3, "cm/s": 1e-2}),
     "angle": ("rad", {"rad": 1.0, "deg": math.pi / 180.0}),
+    "compliance": ("m/N", {"m/N": 1.0, "mm/N": 1e-3}),
 }
 """Per quantity kind: the SI unit and the factor of every accepted unit to it."""
 
@@ -89,3 +91,4 @@ Length = quantity("length")
 LengthMM = quantity("length", bare="mm")
 Velocity = quantity("velocity")
 AngleDeg = quantity("angle", bare="deg")
+ComplianceMM = quantity("compliance", bare="mm/N")

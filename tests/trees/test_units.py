@@ -37,6 +37,8 @@ CASES = [
     ("velocity", "5cm/s", 0.05),
     ("angle", "1.5rad", 1.5),
     ("angle", "180deg", math.pi),
+    ("compliance", "0.002m/N", 0.002),
+    ("compliance", "0.5mm/N", 0.0005),
 ]
 
 
