@@ -31,7 +31,7 @@ __all__ = ["PlaceConnector", "PlaceConnectorParams", "PULL_FORCE"]
 
 PULL_FORCE = 8.0
 """Default tension that proves latching [N]. On the simulated holders latched tabs hold more than 15 N within the
-3 mm pull, while a housing jammed 2–7 mm short of its seat on a tab or a pocket edge gives way at 0.9–1.5 N
+3 mm pull, while a housing jammed 1–2 mm short of its seat on a tab or a pocket edge gives way at 0.9–1.5 N
 (holder-offset grid in docs/benchmarks.md); 8 N keeps clear of both and of the 28 N slip."""
 
 
