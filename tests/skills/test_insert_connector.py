@@ -90,8 +90,8 @@ def test_the_search_never_claims_a_housing_the_arm_pressed_into_a_jam(tmp_path: 
 
 
 def test_a_compliant_push_lets_the_chamfer_guide_the_housing_in(tmp_path: Path) -> None:
-    """Holder 2 mm against the wires' side: pushed by a stiff arm the housing wedges short of its seat (the test
-    above's failure); with the arm giving 0.5 mm per newton of side force it slides along the chamfer and latches."""
+    """Holder 2 mm toward −x (away from the side the wires leave by): pushed by a stiff arm the housing wedges short
+    of its seat; with the arm giving 0.5 mm per newton of side force it slides along the chamfer and latches."""
     stiff, stiff_locked = _run(tmp_path, PLACE, (-2.0, 0.0))
     compliant, compliant_locked = _run(tmp_path, PLACE + "  compliance: 0.5\n", (-2.0, 0.0))
     assert (stiff.status, stiff_locked) == ("FAILURE", False)
