@@ -42,8 +42,9 @@ CAMERA_PERIOD = 0.1
 
 def _phases(fidelity: str, camera: bool) -> dict[str, float]:
     import tactree
-    from tactree.backend import CommandStatus, Pose
+    from tactree.backend import Pose
     from tactree.sim.backend import SimBackend
+    from tactree.sim.scripted import finish
     from tactree.task_specs import __file__ as specs_init
 
     spec_path = Path(specs_init).parent / "place_lu11.yaml"
@@ -76,17 +77,13 @@ def _phases(fidelity: str, camera: bool) -> dict[str, float]:
     path = [grasp + [0, 0, 0.05], grasp]
     route = [np.asarray(cell.clips[c].pose.xyz) + [0, 0, 0.015] for c in ("clip2", "clip3", "clip5")]
 
-    def run(cmd: object) -> None:
-        while cmd.status is CommandStatus.RUNNING:  # type: ignore[attr-defined]
-            backend.step(TICK)
-
-    run(gripper.move(0.03, 0.1, 20.0))
+    finish(backend, gripper.move(0.03, 0.1, 20.0), TICK)
     for p in path:
-        run(arm.move_to(Pose(tuple(p)), 0.2))
-    run(gripper.move(0.002, 0.05, 5.0))
+        finish(backend, arm.move_to(Pose(tuple(p)), 0.2), TICK)
+    finish(backend, gripper.move(0.002, 0.05, 5.0), TICK)
     start, t0 = time.perf_counter(), backend.clock.now()
     for p in route:
-        run(arm.move_to(Pose(tuple(p)), 0.1))
+        finish(backend, arm.move_to(Pose(tuple(p)), 0.1), TICK)
     rtf["route"] = (backend.clock.now() - t0) / (time.perf_counter() - start)
     rtf["nv"] = float(backend.model.nv)
     backend.close()

@@ -201,10 +201,11 @@ def _check_references(cell: Cell, node: Located, diags: Diagnostics) -> bool:
                 diags.error(ref.loc, f"{section}.{name}.{key}", f"unknown {noun} `{ref.value}`" + did_you_mean(str(ref.value), known))
                 ok = False
     if cell.faults is not None:  # the cell's own default faults may aim `shift` only at its own bodies
+        known = cell.shift_targets()
         for name in cell.faults.shift:
-            if name not in cell.shift_targets():
+            if name not in known:
                 shift = node.value["faults"].value["shift"]
                 diags.error(shift.key_loc(name), f"faults.shift.{name}", f"the cell has no holder, clip or branch `{name}`"
-                            + did_you_mean(name, cell.shift_targets()))
+                            + did_you_mean(name, known))
                 ok = False
     return ok

@@ -145,7 +145,11 @@ class SkillBehaviour(py_trees.behaviour.Behaviour):
 
     # -- helpers for programs --------------------------------------------------
     def send(self, command: Command) -> Command:
-        """Track a command the program polls itself (instead of yielding it), so halting stops it."""
+        """Track a command the program polls itself (instead of yielding it), so halting stops it.
+
+        Finished commands need no stopping and are dropped here, so a program that re-plans a motion every
+        tick (a compliant push) does not pile them up."""
+        self._started = [c for c in self._started if not c.done]
         self._started.append(command)
         return command
 
