@@ -44,8 +44,9 @@ def _route_mujoco_warnings() -> None:
         mujoco.set_mju_user_warning(lambda text: _log.warning("MuJoCo: %s", text))
 
 
-SETTLE_TIME = 1.0
-"""Physics time the wires get to settle before the run's clock starts [s]."""
+SETTLE_TIME = 3.0
+"""Physics time the wires get to settle before the run's clock starts [s]: built straight out of the warehouse,
+they come down across the board's edge and lie still on it by then."""
 
 
 @dataclass
@@ -110,6 +111,8 @@ class SimBackend(CommandLedger):
             arm.hold(self.scene.arms[name].home)
         for gripper in self.grippers.values():
             gripper.control(0.0)
+        for magnet in self.scene.magnets:
+            self.data.actuator(magnet).ctrl = 1.0
         mujoco.mj_forward(self.model, self.data)
         for _ in range(int(round(SETTLE_TIME / self.model.opt.timestep))):
             mujoco.mj_step(self.model, self.data)

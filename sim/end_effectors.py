@@ -21,6 +21,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
+from tactree.backend import FINGERTIP_DEPTH
 from tactree.sim.ur5e import ENV_COLLISION, WIRE_COLLISION
 
 __all__ = ["GripperParts", "GunParts", "add_gripper", "add_taping_gun", "PAD_HALF", "FINGER_STROKE"]
@@ -31,12 +32,25 @@ FINGER_STROKE = 0.0425
 """Travel of each finger [m]: the gripper opens to 85 mm."""
 PAD_FRICTION = 0.7
 """Pad friction: with 20 N squeeze on each side a held part slips at 2·0.7·20 = 28 N, the pull-test slip of Fig. 3.4."""
+HOOK_PROUD = 0.003
+"""How far the passive finger's sprung fingertip hook stands proud of its pad [m]: on wires held in the slide
+gap (:data:`SLIDE_GAP`) it closes the channel under them to less than a wire's width, so a pull toward the
+fingertips cannot drag them out; a part squeezed between the pads pushes it flush."""
+HOOK_SPRING = 200.0
+"""Stiffness of the hook's return spring [N/m]."""
+HOOK_PRELOAD = 1.0
+"""Force holding the hook out [N]: a wire pulled against it does not push it back; a squeezed part does (≤ 4.5 N)."""
+HOOK_RAMP = np.radians(25.0)
+"""Slope of the hook's top face down toward its own finger: a wire pressing on it pushes it further out (so the weak
+spring, which must not tilt a squeezed housing, is not what holds the wires), a part pushing on its side pushes it in."""
+HOOK_HALF_LENGTH = 0.006
+"""Half length of the hook along the wires [m]: the whole width of the finger."""
 FINGER_KP = 10000.0
 """Finger servo stiffness [N/m]: 4 mm of squeeze error reaches twice the usual 20 N force limit (it drives both fingers)."""
 
 _PALM_LENGTH = 0.06
 _FINGER_LENGTH = 0.062
-_PAD_CENTRE = 0.048
+_PAD_CENTRE = _FINGER_LENGTH - FINGERTIP_DEPTH
 """The pad ends 2.7 mm short of the fingertip, where the fingernail teeth are."""
 _GRIP = ENV_COLLISION
 _GRIP_AFFINITY = ENV_COLLISION | WIRE_COLLISION
@@ -80,10 +94,13 @@ def add_gripper(spec: mujoco.MjSpec, flange: mujoco.MjsBody, prefix: str, fricti
                               pos=[0, sign * PAD_HALF[1], _PAD_CENTRE], mass=0.005, contype=_GRIP, conaffinity=_GRIP_AFFINITY,
                               friction=[PAD_FRICTION * friction_scale, 0.01, 0.0005], priority=2, condim=4,
                               solref=[0.004, 1.0], solimp=[0.95, 0.99, 0.001, 0.5, 2], rgba=[0.9, 0.9, 0.85, 1])
-        for k, x in enumerate((-0.003, 0.003)):  # the fingernail teeth at the tip, 0.3 mm behind the pad's surface
-            finger.add_geom(name=f"{prefix}/{side}_nail{k}", type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.001, 0.002, 0.00135],
-                            pos=[x, sign * 0.0023, _FINGER_LENGTH - 0.00135], mass=0.001, contype=_GRIP, conaffinity=_GRIP_AFFINITY,
-                            friction=[0.3, 0.005, 0.0001], rgba=[0.3, 0.3, 0.35, 1])
+        if sign > 0:  # the fingernail teeth at the tip, 0.3 mm behind the pad's surface, the ToF between them
+            for k, x in enumerate((-0.003, 0.003)):
+                finger.add_geom(name=f"{prefix}/{side}_nail{k}", type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.001, 0.002, 0.00135],
+                                pos=[x, sign * 0.0023, _FINGER_LENGTH - 0.00135], mass=0.001, contype=_GRIP, conaffinity=_GRIP_AFFINITY,
+                                friction=[0.3, 0.005, 0.0001], rgba=[0.3, 0.3, 0.35, 1])
+        else:
+            _add_hook(finger, prefix, side, sign)
         joints.append(joint.name)
         if sign > 0:
             pad_geom = pad.name
@@ -103,6 +120,19 @@ def add_gripper(spec: mujoco.MjSpec, flange: mujoco.MjsBody, prefix: str, fricti
     tcp = np.array([0.0, 0.0, _PALM_LENGTH + _PAD_CENTRE])
     flange.add_site(name=f"{prefix}/tcp", pos=tcp)
     return GripperParts((joints[0], joints[1]), act.name, pad_geom, tof_site, tcp)
+
+
+def _add_hook(finger: mujoco.MjsBody, prefix: str, side: str, sign: float) -> None:
+    """The passive finger's fingertip hook: a plate under the pad on a sprung slide, HOOK_PROUD proud of the pad."""
+    hook = finger.add_body(name=f"{prefix}/{side}_hook", pos=[0, 0, _FINGER_LENGTH - 0.00135])
+    joint = hook.add_joint(name=f"{prefix}/{side}_hook", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[0, sign, 0], range=[0, HOOK_PROUD],
+                           stiffness=[HOOK_SPRING, 0, 0], springref=-HOOK_PRELOAD / HOOK_SPRING, damping=[2.0, 0, 0], armature=0.001,
+                           solref_limit=[0.008, 1.0], solimp_limit=[0.95, 0.99, 0.0005, 0.5, 2])
+    joint.limited = mujoco.mjtLimited.mjLIMITED_TRUE
+    tilt = [np.cos(HOOK_RAMP / 2), np.sin(HOOK_RAMP / 2), 0.0, 0.0]
+    hook.add_geom(name=f"{prefix}/{side}_hook", type=mujoco.mjtGeom.mjGEOM_BOX, size=[HOOK_HALF_LENGTH, 0.0025, 0.00135],
+                  pos=[0, sign * (0.0025 - HOOK_PROUD), 0], quat=tilt, mass=0.02, contype=_GRIP, conaffinity=_GRIP_AFFINITY,
+                  friction=[0.3, 0.005, 0.0001], condim=3, solref=[0.004, 1.0], rgba=[0.3, 0.3, 0.35, 1])
 
 
 def add_taping_gun(spec: mujoco.MjSpec, flange: mujoco.MjsBody, prefix: str) -> GunParts:

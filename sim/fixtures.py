@@ -109,8 +109,9 @@ class ClipGeometry:
     """Tab ramp (the V's right arm) inclination from the vertical."""
     v_angle: float = 35.0
     """Fixed V arm inclination from the vertical."""
-    underside_angle: float = 25.0
-    """Back-angle of the tab underside near its tip: a hard upward pull opens the tab (pull-out force)."""
+    underside_angle: float = 3.0
+    """Back-angle of the tab underside near its tip: only a hard upward pull opens the tab (14.5 N on the test
+    rig; 25° let a wire out at 5.5 N, less than routing the next clip pulls with)."""
     friction: float = 0.3
 
     @property

@@ -49,6 +49,8 @@ HIGH_FIDELITY_TIMESTEP = 0.002
 _BOARD_THICKNESS = 0.02
 _ENV = {"contype": ENV_COLLISION, "conaffinity": ENV_COLLISION | WIRE_COLLISION | ARM_COLLISION}
 _SHELF_HEIGHT = 0.02
+WAREHOUSE_MAGNET = 3.0
+"""Pull of a warehouse shelf's magnet strip on the connector resting on it [N]."""
 
 
 @dataclass(frozen=True)
@@ -77,13 +79,16 @@ class CellScene:
     clip_frames: dict[str, tuple[np.ndarray, np.ndarray]] = field(default_factory=dict)
     """Clip name → true position and rotation of the clip's channel frame."""
     clip_geometry: ClipGeometry = field(default_factory=ClipGeometry)
+    magnets: list[str] = field(default_factory=list)
+    """Adhesion actuators of the warehouse shelves (switched on for the whole run)."""
     tape_welds: dict[str, str] = field(default_factory=dict)
     """Wire segment body → the (inactive) weld that tapes it in place."""
 
 
 def connector_exit_heights(conn: ConnectorType, wires: int) -> np.ndarray:
-    """Heights of the wire exits above the housing centre: −l/2 + e + p·k (the counting of Eq. 3.5)."""
-    return -0.5 * conn.length + conn.first_wire_offset + conn.pitch * np.arange(wires)
+    """Heights of the wire exits above the housing centre, counted from its top face (the gripper's side):
+    l/2 − e − p·k, so n wires lie above the depth P_g = −0.5·l + e + p·n of Eq. 3.5 below the centre."""
+    return 0.5 * conn.length - conn.first_wire_offset - conn.pitch * np.arange(wires)
 
 
 def _placed(xyz: list[float], rpy: list[float], offset: tuple[np.ndarray, float]) -> tuple[np.ndarray, np.ndarray]:
@@ -196,16 +201,23 @@ def _add_branches(spec: mujoco.MjSpec, world: mujoco.MjsBody, cell: Cell, sample
         conn = cell.connector(name)
         pos, rot = _placed(branch.warehouse.xyz, branch.warehouse.rpy, sample.offset(f"branch:{name}"))
 
-        # Two rails under the latch plate's lips, as long as the plate.
+        # Two rails under the latch plate's lips, as long as the plate, with a magnet strip that holds the
+        # plate down against the pull of wires hanging from one face (a light pick lifts it off).
+        shelf = world.add_body(name=f"warehouse/{name}", pos=pos, quat=quat_from_matrix(rot))
         rail_half = np.array([conn.depth / 2 + BACK_SHELL / 2, LATCH_LIP / 2, _SHELF_HEIGHT / 2])
         for side in (-1.0, 1.0):
             centre = np.array([BACK_SHELL / 2, side * (conn.width / 2 + LATCH_LIP / 2), -conn.length / 2 - _SHELF_HEIGHT / 2])
-            world.add_geom(name=f"warehouse/{name}_rail{int(side > 0)}", type=mujoco.mjtGeom.mjGEOM_BOX, size=rail_half,
-                           pos=pos + rot @ centre, quat=quat_from_matrix(rot), rgba=[0.4, 0.4, 0.45, 1], friction=[0.8, 0.005, 0.0001],
-                           **_ENV)
+            shelf.add_geom(name=f"warehouse/{name}_rail{int(side > 0)}", type=mujoco.mjtGeom.mjGEOM_BOX, size=rail_half, pos=centre,
+                           rgba=[0.4, 0.4, 0.45, 1], friction=[0.8, 0.005, 0.0001], margin=0.0005, **_ENV)
+        magnet = spec.add_actuator(name=f"warehouse/{name}_magnet", target=shelf.name, trntype=mujoco.mjtTrn.mjTRN_BODY)
+        magnet.set_to_adhesion(gain=WAREHOUSE_MAGNET)
+        magnet.ctrlrange = [0.0, 1.0]
+        magnet.ctrllimited = mujoco.mjtLimited.mjLIMITED_TRUE
+        scene.magnets.append(magnet.name)
+        exits = connector_exit_heights(conn, branch.wires)
         body = _add_connector(world, f"{name}/connector", pos, quat_from_matrix(rot), conn)
         scene.connectors[name] = body.name
-        for k, z in enumerate(connector_exit_heights(conn, branch.wires)):
+        for k, z in enumerate(exits):
             scene.wires.append(add_wire(body, f"{name}/wire{k}", name, k, np.array([conn.depth / 2, 0.0, z]),
                                         BACK_SHELL + cell.wire.radius, branch.wire_length, wire_model, rigidity, sample.wire_stiffness.get(name, 1.0),
                                         sample.wire_friction.get(name, 1.0), self_contact=high))

@@ -5,8 +5,10 @@ ones near the connector), each hinged to the previous one by a ball joint
 whose stiffness is the wire's bending (and torsion) stiffness, the
 discrete-elastic-rod picture without stretching. It leaves the connector's
 back face at the exit height of Eq. 3.5's counting through a stiff exit
-piece over the back shell, then turns down: its rest shape is the branch as
-it hangs in the warehouse, so the elastic joints hold no energy at the start. Chains are ordinary MuJoCo bodies, so the
+piece over the back shell, and its rest shape is straight, as a wire's is: a
+wire bent in the warehouse or laid over a clip wants to straighten, which
+keeps a routed wire taut along its clips (hanging in the warehouse, that
+bending pulls on the connector; a magnet strip in the shelf holds it). Chains are ordinary MuJoCo bodies, so the
 fingers, clips, the board and rays of the proximity sensor all see them
 without special cases. (MuJoCo 4's 1D ``flexcomp`` rods were measured slower
 and need the discrete integrator; see docs/benchmarks.md.)
@@ -22,10 +24,7 @@ import numpy as np
 from tactree.sim.cell_description import WireModel
 from tactree.sim.ur5e import ENV_COLLISION, WIRE_COLLISION
 
-__all__ = ["WireChain", "add_wire", "chain_points", "HANG_DOWN", "EXIT_LENGTHS"]
-
-HANG_DOWN = np.array([np.cos(np.pi / 4), 0.0, np.sin(np.pi / 4), 0.0])
-"""Rest turn of a wire where it leaves the back shell: +x turned down to −z, so a hung branch is at rest."""
+__all__ = ["WireChain", "add_wire", "chain_points", "EXIT_LENGTHS"]
 
 EXIT_LENGTHS = (0.01, 0.02)
 """Lengths of the two short segments after a wire's exit piece [m], so it can bend close to the connector."""
@@ -77,7 +76,7 @@ def add_wire(parent: mujoco.MjsBody, name: str, branch: str, index: int, exit_po
                       solref=[0.004, 1.0], **contact)
         bodies.append(body.name)
         joints.append(joint.name)
-        pos, quat = np.array([seg, 0.0, 0.0]), (HANG_DOWN if k == 0 else np.array([1.0, 0.0, 0.0, 0.0]))
+        pos, quat = np.array([seg, 0.0, 0.0]), np.array([1.0, 0.0, 0.0, 0.0])
     return WireChain(name, branch, index, tuple(bodies), tuple(joints), tuple(lengths), model.radius)
 
 

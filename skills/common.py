@@ -29,6 +29,11 @@ class MotionParams(SkillParams):
     approach_height: Annotated[Length, Field(gt=0, le=0.3, description="height of approach/retreat above a target")] = 0.05
 
 
+SNAG_DEBOUNCE = 0.1
+"""How long the wrist force must stay above the 28 N slip limit to stop a wire-handling skill [s]: a wire snagged
+on a clip or a finger pulls for longer; a capsule of the simulated wire knocking a finger for one tick does not."""
+
+
 def approach(arm: Arm, target: Pose, height: float, speed: float, slow: float | None = None) -> Program:
     """Move above ``target`` by ``height`` [m], then down onto it (at ``slow`` [m/s] if given)."""
     yield arm.move_to(target.offset((0.0, 0.0, height)), speed)

@@ -1,8 +1,12 @@
-"""G — grasp ``wires`` wires of a placed branch near its connector (§3.3.7).
+"""G — grasp ``wires`` wires of a placed branch next to its connector (§3.3.7, Eq. 3.5).
 
-The fingers close at the coordinate P_g = −0.5·l + e + p·n of Eq. 3.5 above
-the connector's holder; with ``proximity: true`` the fingertip time-of-flight
-sensor must see a wire between the fingers before they close.
+The fingers come down open around the wires just past the connector's back
+face and close with their tips at the depth P_g = −0.5·l + e + p·n of Eq.
+3.5 below the connector's centre, under the ``wires`` top exits, then
+squeeze with ``grip_force``. With ``proximity: true`` the fingertip
+time-of-flight sensor finds the wires instead (the sweep of
+:mod:`tactree.skills.wire_grasp`) and the skill fails before closing when it
+sees none.
 """
 
 from __future__ import annotations
@@ -11,9 +15,10 @@ from typing import Annotated
 
 from pydantic import Field
 
-from tactree.planners.grasp_geometry import grasp_coordinate
 from tactree.skills.base import Program, SkillBehaviour, skill
-from tactree.skills.common import ArmName, GripForce, MotionParams, approach, retreat, set_gripper
+from tactree.skills.common import ArmName, GripForce, MotionParams, retreat
+from tactree.skills.route import connector_bundle
+from tactree.skills.wire_grasp import Bundle, take_wires
 from tactree.trees.refs import BranchName
 from tactree.trees.units import Length, LengthMM
 
@@ -23,10 +28,10 @@ __all__ = ["GraspWires", "GraspWiresParams"]
 class GraspWiresParams(MotionParams):
     pick_from: BranchName = Field(description="branch whose wires are grasped")
     wires: Annotated[int, Field(ge=1, le=64, description="number of wires n to grasp (Eq. 3.5)")]
-    proximity: bool = Field(False, description="check with the proximity sensor that wires are between the fingers")
-    max_distance: Annotated[LengthMM, Field(gt=0, description="proximity reading that counts as a wire (bare mm)")] = 10e-3
-    height: Length | None = Field(None, description="grasp coordinate P_g; computed with Eq. 3.5 when not given")
-    standoff: Annotated[Length, Field(ge=0, le=0.2, description="distance from the holder along the wires")] = 0.03
+    proximity: bool = Field(False, description="find the wires with the fingertip proximity sensor before closing")
+    max_distance: Annotated[LengthMM, Field(gt=0, description="proximity reading that counts as a wire (bare mm)")] = 11e-3
+    height: Length | None = Field(None, description="depth P_g of the fingertips below the connector's centre; Eq. 3.5 when not given")
+    standoff: Annotated[Length, Field(gt=0, le=0.2, description="distance past the connector's back face")] = 0.025
     grip_force: GripForce = 10.0
     arm: ArmName = "left"
 
@@ -34,7 +39,7 @@ class GraspWiresParams(MotionParams):
 @skill(
     "grasp_wires",
     params=GraspWiresParams,
-    summary="G: grasp n wires next to the connector at the height of Eq. 3.5",
+    summary="G: grasp n wires next to the connector at the depth of Eq. 3.5",
     resources={"arm": "{arm}", "gripper": "{arm}"},
     post=[("grasped", {"gripper": "{arm}"})],
 )
@@ -48,16 +53,12 @@ class GraspWires(SkillBehaviour):
         branch = cell.branches[p.pick_from]
         if p.wires > branch.wires:
             self.fail(f"branch `{p.pick_from}` has {branch.wires} wires, cannot grasp {p.wires}")
-        conn = cell.connector(p.pick_from)
-        z = p.height if p.height is not None else grasp_coordinate(conn.length, conn.first_wire_offset, conn.pitch, p.wires)
-        target = cell.holder_for(p.pick_from).pose.pose().offset((p.standoff, 0.0, z))
-        yield from set_gripper(gripper, 0.03)
-        yield from approach(arm, target, p.approach_height, p.speed)
-        if p.proximity:
-            distance = gripper.proximity()
-            if distance is None or distance > p.max_distance:
-                seen = "nothing in range" if distance is None else f"{distance * 1e3:.1f} mm"
-                self.fail(f"no wire between the fingers: proximity {seen} > {p.max_distance * 1e3:.1f} mm")
-        yield from set_gripper(gripper, 0.0, force=p.grip_force)
+        bundle = connector_bundle(cell, p.pick_from, p.standoff, p.wires)
+        if p.height is not None:  # the given P_g replaces Eq. 3.5: the lowest wire taken one pitch above it
+            centre = cell.holder_for(p.pick_from).pose.pose().p_world[2]
+            bundle = Bundle(bundle.at, bundle.top, centre - p.height + cell.connector(p.pick_from).pitch, bundle.floor)
+        tip = yield from take_wires(self, arm, gripper, bundle, proximity=p.proximity, max_distance=p.max_distance,
+                                    speed=p.speed, approach_height=p.approach_height)
+        yield gripper.move(0.0, 0.05, p.grip_force)
         yield from retreat(arm, 0.01, p.speed)
-        return f"grasped {p.wires} wires of {p.pick_from} at P_g = {z * 1e3:.1f} mm"
+        return f"grasped {p.wires} wires of {p.pick_from} with the fingertips at {tip * 1e3:.1f} mm"

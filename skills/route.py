@@ -1,9 +1,26 @@
-"""R — route a grasped wire group through its clips (§3.3.7, Figs. 3.9–3.10).
+"""R — route the wires of a placed branch through its clips (§3.3.7, Figs. 3.9–3.10).
 
-For each clip the gripper makes two linear moves (to a pre-position shifted
-by ``offset``, then over the clip entry) and a circular motion that keeps the
-wires taut while they enter the clip's V-shaped mouth, with the tool rotated
-by ``rotation`` and an optional sideways step given by ``lateral``.
+For each clip, starting from the branch's connector and then from the clip
+before it (the *anchor*), the gripper:
+
+1. takes the wires next to the anchor in the slide gap (:mod:`tactree.skills.wire_grasp`,
+   found with the fingertip ToF when ``proximity`` is on);
+2. makes the two linear moves of Fig. 3.9 — to a pre-position shifted by
+   ``offset`` (clip frame) and on past the clip by ``overshoot`` with the
+   fingertips ``carry`` above its channel — while the wires slide through
+   the fingers, so the length between anchor and gripper pays out;
+3. clamps them and makes the circular motion that keeps them taut while it
+   lowers them into the clip's V-shaped mouth (tool turned by ``rotation``,
+   ``up_hole``: the circle ends under the channel, pulling the wires up into
+   it), with the optional sideways step of Fig. 3.10 (``lateral``);
+4. checks the clamp closed on wires: fingers that shut to less than a wire
+   mean the wires slipped out on the way (the thesis's "wire slip during
+   routing", §3.4.2), and the skill fails there, naming the clip;
+5. lets go, and pushes the wires through the clip's neck with the closed
+   fingertips ``push_offset`` past the clip, as PD does.
+
+A failure leaves the wires where they are, so a recovery (take them again at
+the same anchor) can go on from the clip that failed.
 """
 
 from __future__ import annotations
@@ -11,65 +28,149 @@ from __future__ import annotations
 import math
 from typing import Annotated, Literal
 
+import numpy as np
 from pydantic import Field
 
-from tactree.backend import Pose
+from tactree.backend import FINGERTIP_DEPTH, Pose
+from tactree.errors import SkillFailure
+from tactree.planners.grasp_geometry import grasp_coordinate
+from tactree.sim.cell_description import Cell
 from tactree.skills.base import Program, SkillBehaviour, skill
-from tactree.skills.common import ArmName, MotionParams
+from tactree.skills.common import SNAG_DEBOUNCE, ArmName, MotionParams
+from tactree.skills.wire_grasp import OPEN_WIDTH, Bundle, fingertip_pose, take_wires
 from tactree.trees.refs import BranchName, ClipName
-from tactree.trees.units import AngleDeg, Length, Velocity
+from tactree.trees.units import AngleDeg, Force, Length, LengthMM, Velocity
 
-__all__ = ["Route", "RouteParams", "arc_waypoints"]
+__all__ = ["Route", "RouteParams", "taut_arc", "connector_bundle", "connector_exit", "clip_bundle"]
 
 Vec3 = Annotated[list[Length], Field(min_length=3, max_length=3)]
 
+PRE_POSITION = 0.02
+"""The first linear move ends this far before the clip (plus ``offset``) [m]."""
+CLIP_EXIT = 0.02
+"""Where the wires are taken again after a clip: this far past its centre along the route [m]."""
+WIRE_ABOVE_TIP = 0.004
+"""Height of the wires held in the slide gap above the fingertips (on the hook) [m]."""
+ARC_STEPS = 4
+"""Waypoints of the circular entry."""
+MIN_CLAMPED = 0.0015
+"""Clamped fingers closer than this hold no wire (a wire is 2.4 mm thick) [m]."""
+BOARD_CLEARANCE = 0.004
+"""Lowest the fingertips go above the board [m]."""
+
 
 class RouteParams(MotionParams):
-    pick_from: BranchName = Field(description="branch whose grasped wires are routed")
+    pick_from: BranchName = Field(description="branch whose wires are routed")
     clips: Annotated[list[ClipName], Field(min_length=1, description="clips to pass through, in order")]
-    up_hole: bool = Field(False, description="enter each clip from below its retention tab")
-    offset: Vec3 = Field([0.0, 0.0, 0.0], description="pre-position of each entry relative to the clip")
+    up_hole: bool = Field(False, description="aim the circular entry `entry_depth` under the clip's channel (false: at its centre)")
+    offset: Vec3 = Field([0.0, 0.0, 0.0], description="pre-position of each entry relative to the clip (clip frame)")
     rotation: Annotated[list[AngleDeg], Field(min_length=3, max_length=3, description="tool rotation at the clip (bare deg)")] = [0.0, 0.0, 0.0]
     lateral: Annotated[list[Literal[-1, 0, 1]], Field(min_length=3, max_length=3, description="direction of the optional sideways step (Fig. 3.10)")] = [0, 0, 0]
     lateral_step: Annotated[Length, Field(ge=0, le=0.05, description="length of the sideways step")] = 0.01
-    radius: Annotated[Length, Field(gt=0, le=0.1, description="radius of the circular entry motion")] = 0.02
-    route_speed: Annotated[Velocity, Field(gt=0, le=0.3, description="speed while the wires are under tension")] = 0.05
+    route_speed: Annotated[Velocity, Field(gt=0, le=0.3, description="speed while the wires slide or are under tension")] = 0.05
+    proximity: bool = Field(True, description="find the wires with the fingertip ToF before taking them")
+    max_distance: Annotated[LengthMM, Field(gt=0, description="proximity reading that counts as a wire (bare mm)")] = 11e-3
+    standoff: Annotated[Length, Field(gt=0, le=0.1, description="where the wires are taken past the connector's back face")] = 0.025
+    carry: Annotated[Length, Field(ge=0, le=0.05, description="fingertip height above a clip's channel while the wires pass over it")] = 0.012
+    overshoot: Annotated[Length, Field(ge=0.01, le=0.1, description="how far past the clip the wires are clamped")] = 0.03
+    entry_depth: Annotated[Length, Field(ge=0, le=0.02, description="how far under the channel's centre the circular entry aims the wires (up_hole)")] = 0.004
+    clamp_force: Annotated[Force, Field(gt=0, le=40, description="squeeze while the wires are pulled into the clip")] = 10.0
+    push_offset: Annotated[Length, Field(ge=0.006, le=0.05, description="where past the clip the fingertips push the wires in")] = 0.012
+    push_depth: Annotated[Length, Field(ge=-0.01, le=0.01, description="how far under the channel's centre the fingertips push")] = 0.005
+    push_speed: Annotated[Velocity, Field(gt=0, le=0.1, description="pushing speed")] = 0.01
     arm: ArmName = "left"
 
 
-def arc_waypoints(center: Pose, radius: float, start_height: float, steps: int = 4) -> list[Pose]:
-    """Points of a quarter circle in the clip's vertical x–z plane ending on ``center`` (Fig. 3.9)."""
+def taut_arc(anchor: np.ndarray, held: np.ndarray, target: np.ndarray, steps: int = ARC_STEPS) -> list[np.ndarray]:
+    """Points of the circle about ``anchor`` through ``held`` (the wires' point in the fingers) that bring the
+    straight wire from the anchor down onto ``target`` under the clip (Fig. 3.9): the distance to the anchor, the
+    wire's length, stays the same, so the wires stay taut without being stretched."""
+    anchor, held, target = (np.asarray(v, dtype=float) for v in (anchor, held, target))
+    reach = float(np.linalg.norm(held - anchor))
+    aim = target - anchor
+    flat = np.array([aim[0], aim[1], 0.0])
+    u = flat / max(float(np.linalg.norm(flat)), 1e-9)
+    start = math.atan2(held[2] - anchor[2], float(np.dot(held - anchor, u)))
+    end = math.atan2(aim[2], float(np.linalg.norm(flat)))
     out = []
     for i in range(1, steps + 1):
-        phi = 0.5 * math.pi * i / steps
-        dx = -radius * math.cos(phi)
-        dz = start_height * (1.0 - math.sin(phi))
-        out.append(center.offset((dx, 0.0, dz)))
+        phi = start + (end - start) * i / steps
+        out.append(anchor + reach * (math.cos(phi) * u + math.sin(phi) * np.array([0.0, 0.0, 1.0])))
     return out
+
+
+def connector_bundle(cell: Cell, branch: str, standoff: float, wires: int | None = None) -> Bundle:
+    """The top ``wires`` wires (all by default) of ``branch`` just past its locked connector's back face: the
+    exits l/2 − e − p·k counted from the housing's top, so the lowest taken lies above the depth P_g of Eq. 3.5."""
+    conn = cell.connector(branch)
+    holder = cell.holder_for(branch).pose.pose()
+    n = cell.branches[branch].wires if wires is None else wires
+    top = holder.p_world[2] + 0.5 * conn.length - conn.first_wire_offset
+    bottom = holder.p_world[2] - grasp_coordinate(conn.length, conn.first_wire_offset, conn.pitch, n) + conn.pitch
+    return Bundle(holder.offset((conn.depth / 2 + standoff, 0.0, 0.0)), top, bottom, cell.board.height + BOARD_CLEARANCE)
+
+
+def connector_exit(cell: Cell, branch: str) -> np.ndarray:
+    """Where ``branch``'s wires leave its locked connector: the back face, at the middle exit's height [m]."""
+    conn = cell.connector(branch)
+    holder = cell.holder_for(branch).pose.pose()
+    middle = 0.5 * conn.length - conn.first_wire_offset - conn.pitch * (cell.branches[branch].wires - 1) / 2
+    return np.asarray(holder.offset((conn.depth / 2, 0.0, middle)).p_world)
+
+
+def clip_bundle(cell: Cell, clip: str) -> Bundle:
+    """The wires leaving ``clip`` along its channel: up to two layers on the channel's floor."""
+    seat = cell.clip_pose(clip)
+    z = seat.p_world[2]
+    return Bundle(seat.offset(tuple(seat.rotation()[:, 0] * CLIP_EXIT)), z + 2 * cell.wire.radius, z, cell.board.height + BOARD_CLEARANCE)
 
 
 @skill(
     "route",
     params=RouteParams,
-    summary="R: route grasped wires through clips with linear moves and a circular entry",
+    summary="R: route a branch's wires through clips: slide, circular entry, push in",
     resources={"arm": "{arm}", "gripper": "{arm}"},
-    hold=[("force_below", {"arm": "{arm}", "limit": 28.0})],
+    hold=[("force_below", {"arm": "{arm}", "limit": 28.0, "debounce": SNAG_DEBOUNCE})],
 )
 class Route(SkillBehaviour):
     params: RouteParams
 
     def program(self) -> Program:
         p = self.params
-        arm = self.ctx.backend.arms[p.arm]
-        entry_height = -0.004 if p.up_hole else 0.01
+        cell = self.ctx.cell
+        arm, gripper = self.ctx.backend.arms[p.arm], self.ctx.backend.grippers[p.arm]
+        bundle = connector_bundle(cell, p.pick_from, p.standoff)
+        anchor = connector_exit(cell, p.pick_from)
+        floor = cell.board.height + BOARD_CLEARANCE
         for clip in p.clips:
-            seat = self.ctx.cell.clip_pose(clip)
+            seat = cell.clip_pose(clip)
+            axis = seat.rotation()[:, 0]
             turned = Pose(seat.p_world, tuple(a + b for a, b in zip(seat.rpy_world, p.rotation, strict=True)))  # type: ignore[arg-type]
-            yield arm.move_to(turned.offset(tuple(p.offset)).offset((0.0, 0.0, p.approach_height)), p.speed)
-            yield arm.move_to(turned.offset((-p.radius, 0.0, p.radius + entry_height)), p.route_speed)
-            for waypoint in arc_waypoints(turned.offset((0.0, 0.0, entry_height)), p.radius, p.radius):
-                yield arm.move_to(waypoint, p.route_speed)
+            yield from take_wires(self, arm, gripper, bundle.facing(seat), proximity=p.proximity, max_distance=p.max_distance,
+                                  speed=p.speed, approach_height=p.approach_height)
+            over = seat.p_world[2] + p.carry
+            pre = seat.offset(tuple(seat.rotation() @ np.asarray(p.offset) - axis * PRE_POSITION))
+            yield arm.move_to(fingertip_pose(pre, over), p.route_speed)
+            past = fingertip_pose(Pose(seat.offset(tuple(axis * p.overshoot)).p_world, turned.rpy_world), over)
+            yield arm.move_to(past, p.route_speed)
+            yield gripper.move(0.0, 0.05, p.clamp_force)
+            target = np.asarray(seat.p_world) - np.array([0.0, 0.0, p.entry_depth if p.up_hole else 0.0])
+            held = np.asarray(arm.pose().p_world) - np.array([0.0, 0.0, FINGERTIP_DEPTH - WIRE_ABOVE_TIP])
+            for point in taut_arc(anchor, held, target):
+                tip = max(floor, float(point[2]) - WIRE_ABOVE_TIP)
+                yield arm.move_to(fingertip_pose(Pose(tuple(point), turned.rpy_world), tip), p.route_speed)
             if any(p.lateral):
-                step = tuple(d * p.lateral_step for d in p.lateral)
-                yield arm.move_to(arm.pose().offset(step), p.route_speed)
+                step = seat.rotation() @ (np.asarray(p.lateral, dtype=float) * p.lateral_step)
+                yield arm.move_to(arm.pose().offset(tuple(step)), p.route_speed)
+            if gripper.width() < MIN_CLAMPED:
+                raise SkillFailure(f"no wire in the fingers at {clip}: clamp closed to {gripper.width() * 1e3:.1f} mm "
+                                   f"< {MIN_CLAMPED * 1e3:.1f} mm (the wires slipped out on the way)")
+            yield gripper.move(OPEN_WIDTH + 0.014, 0.05, 20.0)
+            yield arm.move_to(arm.pose().offset((0.0, 0.0, p.approach_height)), p.speed)
+            yield gripper.move(0.0, 0.05, 20.0)
+            push = Pose(seat.offset(tuple(axis * p.push_offset)).p_world, seat.rpy_world)
+            yield arm.move_to(fingertip_pose(push, seat.p_world[2] + p.carry), p.speed)
+            yield arm.move_to(fingertip_pose(push, seat.p_world[2] - p.push_depth), p.push_speed)
+            yield arm.move_to(fingertip_pose(push, seat.p_world[2] + p.approach_height), p.speed)
+            bundle, anchor = clip_bundle(cell, clip), np.asarray(seat.p_world)
         return f"routed {p.pick_from} through {', '.join(p.clips)}"

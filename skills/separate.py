@@ -1,8 +1,9 @@
 """S — separate ``wires`` wires of a branch from the rest with the fingernails (§3.3.2).
 
-The finger's teeth ("fingernails") enter between the wire groups at the
-Eq. 3.5 coordinate and slide along the wires, so the group to be routed
-stands apart from the others.
+The closed fingertips ("fingernails") enter between the wire groups at the
+depth P_g of Eq. 3.5 below the connector's centre — under the ``wires`` top
+exits — just past its back face, and slide along the wires, so the group to
+be routed stands apart from the others.
 """
 
 from __future__ import annotations
@@ -14,6 +15,7 @@ from pydantic import Field
 from tactree.planners.grasp_geometry import grasp_coordinate
 from tactree.skills.base import Program, SkillBehaviour, skill
 from tactree.skills.common import ArmName, MotionParams, approach, retreat
+from tactree.skills.wire_grasp import fingertip_pose
 from tactree.trees.refs import BranchName
 from tactree.trees.units import Length, Velocity
 
@@ -25,6 +27,7 @@ class SeparateParams(MotionParams):
     wires: Annotated[int, Field(ge=1, le=64, description="size n of the group to separate (Eq. 3.5)")]
     slide: Annotated[Length, Field(gt=0, le=0.5, description="slide length along the wires")] = 0.08
     slide_speed: Annotated[Velocity, Field(gt=0, le=0.2, description="sliding speed")] = 0.03
+    standoff: Annotated[Length, Field(gt=0, le=0.2, description="where the fingertips go in past the connector's back face")] = 0.025
     proximity: bool = Field(False, description="require a wire at the fingertip before sliding")
     arm: ArmName = "left"
 
@@ -43,8 +46,10 @@ class Separate(SkillBehaviour):
         cell = self.ctx.cell
         arm, gripper = self.ctx.backend.arms[p.arm], self.ctx.backend.grippers[p.arm]
         conn = cell.connector(p.pick_from)
-        z = grasp_coordinate(conn.length, conn.first_wire_offset, conn.pitch, p.wires)
-        entry = cell.holder_for(p.pick_from).pose.pose().offset((0.02, 0.0, z))
+        holder = cell.holder_for(p.pick_from).pose.pose()
+        depth = grasp_coordinate(conn.length, conn.first_wire_offset, conn.pitch, p.wires)
+        entry = fingertip_pose(holder.offset((conn.depth / 2 + p.standoff, 0.0, 0.0)), holder.p_world[2] - depth)
+        yield gripper.move(0.0, 0.05, 20.0)
         yield from approach(arm, entry, p.approach_height, p.speed)
         if p.proximity and gripper.proximity() is None:
             self.fail("no wire at the fingertip before sliding: proximity nothing in range")

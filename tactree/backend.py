@@ -28,6 +28,7 @@ __all__ = [
     "Command",
     "Clock",
     "Arm",
+    "FINGERTIP_DEPTH",
     "Gripper",
     "Tool",
     "Camera",
@@ -127,6 +128,11 @@ class Arm(Protocol):
         """Move along unit ``direction`` at ``speed`` [m/s] for at most ``max_travel`` [m]."""
         ...
     def stop(self) -> None: ...
+
+
+FINGERTIP_DEPTH = 0.014
+"""How far the routing gripper's fingertips reach past its tool frame (the pad centre, §3.3.2) [m]; skills that
+place the fingertips (grasping wires, pushing them into clips) use it, and the simulated gripper is built with it."""
 
 
 class Gripper(Protocol):

@@ -143,6 +143,15 @@ class CampaignResult:
         seen = [t.truth["connectors_locked"] for t in self.trials if "connectors_locked" in t.truth]
         return sum(all(c.values()) for c in seen) if seen else None
 
+    def clips_retained(self) -> dict[str, dict[str, float]]:
+        """Ground truth: per clip, in how many trials it ended retaining a wire, and how many wires on average."""
+        out: dict[str, dict[str, float]] = {}
+        seen = [t.truth["clips"] for t in self.trials if "clips" in t.truth]
+        for clip in sorted({c for clips in seen for c in clips}):
+            counts = [len(clips.get(clip, [])) for clips in seen]
+            out[clip] = {"trials": sum(c > 0 for c in counts), "wires_mean": sum(counts) / len(counts)}
+        return out
+
     def false_successes(self) -> list[int]:
         """Trials the tree reported as a success although the ground truth has a connector not locked."""
         return [t.trial for t in self.trials
@@ -156,7 +165,7 @@ class CampaignResult:
         return {"spec": self.spec, "backend": self.backend, "seed": self.seed, "trials": n, "successes": k, "success_rate": k / n,
                 "wilson95": list(wilson_interval(k, n)), "groups": self.groups(), "failures": self.failures(),
                 "failure_groups": self.failure_groups(), "recoveries": self.recoveries(), "per_trial": per_trial,
-                "locked": self.locked(), "all_locked": self.all_locked(), "false_successes": self.false_successes(), "times": self.times(), "wall_time": self.wall_time, "workers": self.workers, "ablate": self.ablate, "out_dir": self.out_dir}
+                "locked": self.locked(), "all_locked": self.all_locked(), "clips_retained": self.clips_retained(), "false_successes": self.false_successes(), "times": self.times(), "wall_time": self.wall_time, "workers": self.workers, "ablate": self.ablate, "out_dir": self.out_dir}
 
     def summary(self) -> Group:
         """The campaign as rich tables: outcome, groups, failures, recoveries, times."""
@@ -188,6 +197,9 @@ class CampaignResult:
                      ("reported success, a connector not locked", f"{len(false)}" + (f" (trials {_ids(false)})" if false else ""))]
             parts.append(_table("ground truth (the simulator's, never seen by the tree): connectors locked at the end",
                                 ("connector", "locked"), rows))
+            clips = [(c, f"{r['trials']}/{n}", f"{r['wires_mean']:.2f}") for c, r in self.clips_retained().items() if r["trials"]]
+            if clips:
+                parts.append(_table("ground truth: clips retaining wires at the end", ("clip", "trials with a wire", "wires (mean)"), clips))
         return Group(*parts)
 
 

@@ -72,7 +72,8 @@ def load_document(path: Path, root: Path, diags: Diagnostics, stack: tuple[Path,
     if version is None:
         diags.error(node.loc, "tactree", f"missing the spec version: add `tactree: {SPEC_VERSION}`")
     elif version.value != SPEC_VERSION or isinstance(version.value, bool):
-        diags.error(version.loc, "tactree", f"unsupported spec version `{version.value}`; this tactree reads version {SPEC_VERSION}")
+        shown = {dict: "a mapping", list: "a list"}.get(type(version.value), version.value)
+        diags.error(version.loc, "tactree", f"unsupported spec version `{shown}`; this tactree reads version {SPEC_VERSION}")
     if "name" in node.value:
         name = node.value["name"]
         if isinstance(name.value, str) and name.value:

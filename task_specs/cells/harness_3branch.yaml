@@ -57,12 +57,14 @@ sim: {timestep: 0.004, fidelity: fast}
 wire: {radius: 0.0012, segment_length: 0.05, bend_stiffness: 0.001, damping: 0.0002, mass_per_length: 0.024, friction: 0.5}
 
 clips:
-  clip1: {pose: {xyz: [-0.25, 0.15, 0.02], rpy: [0, 0, 0]}}
-  clip2: {pose: {xyz: [-0.25, 0.00, 0.02], rpy: [0, 0, 0]}}
-  clip3: {pose: {xyz: [-0.10, 0.00, 0.02], rpy: [0, 0, 0]}}
-  clip4: {pose: {xyz: [0.00, 0.05, 0.02], rpy: [0, 0, 30]}}
-  clip5: {pose: {xyz: [0.10, 0.00, 0.02], rpy: [0, 0, 0]}}
-  clip6: {pose: {xyz: [-0.25, -0.15, 0.02], rpy: [0, 0, 0]}}
-  clip7: {pose: {xyz: [-0.05, -0.15, 0.02], rpy: [0, 0, -20]}}
-  clip8: {pose: {xyz: [0.15, -0.12, 0.02], rpy: [0, 0, 0]}}
-  clip9: {pose: {xyz: [0.25, 0.10, 0.02], rpy: [0, 0, 0]}}
+# Routing clips (§3.3.5), in a line along +x from each branch's holder (the
+# route the branch is laid along); pose = a clipped wire's centre.
+  clip1: {pose: {xyz: [-0.22, 0.15, 0.02], rpy: [0, 0, 0]}}
+  clip6: {pose: {xyz: [-0.14, 0.15, 0.02], rpy: [0, 0, 0]}}
+  clip7: {pose: {xyz: [-0.06, 0.15, 0.02], rpy: [0, 0, 0]}}
+  clip2: {pose: {xyz: [-0.22, 0.00, 0.02], rpy: [0, 0, 0]}}
+  clip3: {pose: {xyz: [-0.14, 0.00, 0.02], rpy: [0, 0, 0]}}
+  clip4: {pose: {xyz: [-0.10, 0.00, 0.02], rpy: [0, 0, 0]}}
+  clip5: {pose: {xyz: [-0.06, 0.00, 0.02], rpy: [0, 0, 0]}}
+  clip8: {pose: {xyz: [-0.22, -0.15, 0.02], rpy: [0, 0, 0]}}
+  clip9: {pose: {xyz: [-0.14, -0.15, 0.02], rpy: [0, 0, 0]}}

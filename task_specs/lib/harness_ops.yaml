@@ -29,21 +29,63 @@ subtrees:
         recovery: true
         timeout: 120s
 
-  # Route grasped wires through clips, then push them into the clips.
+  # Route a branch's wires through its clips. R checks the clamp closed on
+  # wires at every clip; when they slipped out on the way (§3.4.2's "wire
+  # slip during routing") it fails there and the second R takes the wires
+  # again at the connector and routes them anew (the clips already done
+  # are passed through again). PD then pushes them home once more, so a
+  # wire that sits in a clip's neck instead of under its tab is pressed in.
   route_branch:
     params: [pick_from, clips, sides]
     sequence:
-      - skill: route
-        name: Route ${pick_from} wires
-        pick_from: ${pick_from}
-        clips: ${clips}
-        up_hole: true
-        offset: [0.0, 0.08, 0.0]
-        rotation: [10deg, 0deg, 0deg]
-        hold:
-          - condition: force_below
-            limit: 28N
+      - selector:
+          - skill: route
+            name: Route ${pick_from} wires
+            pick_from: ${pick_from}
+            clips: ${clips}
+            up_hole: true
+            proximity: true
+            timeout: 150s
+          - skill: route
+            name: Re-route ${pick_from} wires
+            pick_from: ${pick_from}
+            clips: ${clips}
+            up_hole: true
+            proximity: true
+            recovery: true
+            timeout: 150s
       - skill: push_down
         name: Push ${pick_from} wires down
         clips: ${clips}
         side: ${sides}
+
+  # Hold the branch's wires by the connector (G, with the proximity check)
+  # while the second arm tapes them before the first clip (T), then let go.
+  tape_branch:
+    params: [pick_from, wires, clip]
+    sequence:
+      - skill: grasp_wires
+        name: Grasp ${pick_from} wires
+        pick_from: ${pick_from}
+        wires: ${wires}
+        proximity: true
+      - skill: tape
+        name: Tape ${pick_from} at ${clip}
+        clips: ["${clip}"]
+        x_offset: [-0.03]
+        z_offset: [0]
+        rotation: [0]
+      - skill: gripper
+        name: Release ${pick_from} wires
+        width: 30mm
+
+  # One branch of the harness end to end: place, route, push home, tape.
+  assemble_branch:
+    params: [connector, threshold, clips, sides, wires, tape_at]
+    sequence:
+      - use: place_with_recovery
+        with: {connector: "${connector}", threshold: "${threshold}"}
+      - use: route_branch
+        with: {pick_from: "${connector}", clips: "${clips}", sides: "${sides}"}
+      - use: tape_branch
+        with: {pick_from: "${connector}", wires: "${wires}", clip: "${tape_at}"}

@@ -63,11 +63,6 @@ def run_until_done(b, cmd: Command, timeout: float = 10.0, dt: float = 0.02) -> 
 # -- rotations --------------------------------------------------------------------------------------------------------
 
 
-def rot_y(angle: float) -> np.ndarray:
-    c, s = np.cos(angle), np.sin(angle)
-    return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
-
-
 def quat(m: np.ndarray) -> np.ndarray:
     import mujoco
 
@@ -104,8 +99,8 @@ def lay_branch(b, branch: str, pos, wire_yaws) -> None:
         for k, name in enumerate(wire.joints):
             joint = m.joint(name)
             a = joint.qposadr[0]
-            # The exit piece leaves the face along +x; the next segment's rest turn is HANG_DOWN (Ry(+90°)), undone here.
-            q = {0: quat(rot_z(yaw)), 1: quat(rot_y(-np.pi / 2))}.get(k, np.array([1.0, 0.0, 0.0, 0.0]))
+            # The exit piece leaves the face along +x; the chain's rest shape is straight from there.
+            q = quat(rot_z(yaw)) if k == 0 else np.array([1.0, 0.0, 0.0, 0.0])
             d.qpos[a : a + 4] = q
             m.qpos_spring[a : a + 4] = q
             d.qvel[joint.dofadr[0] : joint.dofadr[0] + 3] = 0.0

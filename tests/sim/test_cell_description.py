@@ -68,8 +68,8 @@ def test_default_cell_lookups():
     assert cell.holder_for("MO6").seat_depth == 0.012
     assert cell.holder_for("MO6").tab_force == 8.0
     assert cell.holder_for("LU11").insertion_axis == [0.0, 0.0, -1.0]  # the default axis
-    assert cell.clip_pose("clip4").p_world == (0.0, 0.05, 0.02)
-    assert cell.clip_pose("clip4").rpy_world == pytest.approx((0.0, 0.0, math.radians(30)))  # bare degrees
+    assert cell.clip_pose("clip4").p_world == (-0.10, 0.0, 0.02)
+    assert cell.arms["left"].base.pose().rpy_world == pytest.approx((0.0, 0.0, math.radians(-90)))  # bare degrees
     with pytest.raises(KeyError, match="no holder for branch `XX`"):
         cell.holder_for("XX")
 

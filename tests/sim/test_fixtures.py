@@ -272,14 +272,15 @@ def test_wire_laid_on_top_is_not_retained():
     assert inside.size and not inside.any()
 
 
-def test_retained_wire_pulls_out_above_a_few_newtons():
+def test_a_retained_wire_holds_a_10_newton_pull_and_comes_out_below_30():
+    """The retention tab prevents accidental release (§3.3.5): routing pulls of a few newtons leave the wire in."""
     geo = ClipGeometry()
     m, d, _ = _press(geo)
     mid = m.body(f"w{NSEG // 2}").id
     pulled_out_at = None
-    for f in np.arange(0.5, 10.01, 0.5):  # 0.5 N more every 0.3 s on the clipped segment
+    for f in np.arange(0.5, 30.01, 0.5):  # 0.5 N more every 0.3 s on the clipped segment
         _run(m, d, 0.3, target=lambda t: 0.0, force=lambda k, f=f: d.xfrc_applied[mid].__setitem__(2, f))
         if not _wire_in_clip(m, d, geo).any():
             pulled_out_at = f
             break
-    assert pulled_out_at is not None and 2.0 <= pulled_out_at <= 10.0, pulled_out_at
+    assert pulled_out_at is not None and 10.0 < pulled_out_at <= 30.0, pulled_out_at

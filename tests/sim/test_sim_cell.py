@@ -10,7 +10,7 @@ from tactree.sim.spatial import TOOL_DOWN, rpy_matrix
 from tests.sim.conftest import ConnectorRail, SegmentPusher, lay_branch, physics_step, press_point, run_until_done, segments
 
 # The LU11 wires leave the connector's back face (+x): wire0 and wire1 are laid off to the sides, wire2
-# straight along +x at y = 0, so over clip2 (-0.25, 0, 0.02), whose channel runs along x.
+# straight along +x at y = 0, so over clip2 (-0.22, 0, 0.02), whose channel runs along x.
 WIRE_YAWS = (np.radians(-20.0), np.radians(20.0), 0.0)
 
 

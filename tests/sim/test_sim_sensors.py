@@ -17,8 +17,16 @@ SIDEWAYS = (0.0, np.pi / 2, 0.0)
 
 
 def _wire_x(b) -> float:
-    pts = b.truth.wire_points("LU11/wire0")
-    return float(pts[int(np.argmin(np.abs(pts[:, 2] - GRASP_Z))), 0])
+    """Where the first LU11 wire the gripper meets coming along −x passes the height GRASP_Z on its way down from the
+    warehouse (interpolated along the centrelines; the wires come down at different places)."""
+    crossings = []
+    for k in range(3):
+        pts = b.truth.wire_points(f"LU11/wire{k}")
+        for a, c in zip(pts[:-1], pts[1:], strict=True):
+            if (a[2] - GRASP_Z) * (c[2] - GRASP_Z) <= 0 and a[2] != c[2]:
+                crossings.append(float(a[0] + (GRASP_Z - a[2]) / (c[2] - a[2]) * (c[0] - a[0])))
+    assert crossings, "no LU11 wire passes GRASP_Z"
+    return max(crossings)
 
 
 def _tof_lead(b) -> float:
@@ -105,14 +113,18 @@ def _ray(b) -> tuple[np.ndarray, np.ndarray]:
 
 
 def _distance_to_passive_finger(b) -> float:
-    """Along the ray, to the face of finger b's bone it looks at (the pad and nails are outside the ray)."""
+    """Along the ray, to where it enters finger b's fingertip hook (a tilted box; slab intersection in its frame)."""
     origin, direction = _ray(b)
-    geom = b.model.geom("left/finger_b_bone").id
-    centre = b.data.geom_xpos[geom]
+    geom = b.model.geom("left/finger_b_hook").id
     axes = b.data.geom_xmat[geom].reshape(3, 3)
+    o = axes.T @ (origin - b.data.geom_xpos[geom])
+    u = axes.T @ direction
     half = b.model.geom_size[geom]
-    facing = int(np.argmax(np.abs(axes.T @ direction)))  # the bone axis the ray runs along
-    return float((centre - origin) @ direction - half[facing])
+    with np.errstate(divide="ignore"):
+        t1, t2 = (-half - o) / u, (half - o) / u
+    enter, leave = float(np.max(np.minimum(t1, t2))), float(np.min(np.maximum(t1, t2)))
+    assert enter <= leave, "the ToF ray misses the hook"
+    return enter
 
 
 def _distance_to_wires(b, radius: float) -> float:

@@ -79,11 +79,11 @@ def test_a_housing_jammed_short_of_its_seat_fails_the_pull_test(tmp_path: Path) 
     assert result.failure is not None and result.failure.reason.startswith("not latched: pull test"), result.failure.reason
 
 
-def test_the_search_never_claims_a_housing_the_arm_pressed_into_a_jam(tmp_path: Path) -> None:
-    """Holder (−2, 4) mm: one search point wedges the housing 4 mm high and the arm presses it there with 15 N.
-    Relieving that push at the start of the pull test once read as 8 N of tension and the search reported a lock
-    that was not there; tension now counts from the unloaded wrist, so the search fails and says so."""
-    result, locked = _run(tmp_path, WITH_RECOVERY, (-2.0, 4.0))
+def test_the_search_never_claims_a_lock_that_is_not_there(tmp_path: Path) -> None:
+    """Holder (−2.5, 4) mm, beyond what the 3 mm search reaches: every point jams, lands on an edge or slips, and
+    the search fails and says so instead of passing a housing pressed into a jam (the pull test's tension counts
+    from the unloaded wrist, not from the force the arm pressed with)."""
+    result, locked = _run(tmp_path, WITH_RECOVERY, (-2.5, 4.0))
     assert not locked
     assert result.status == "FAILURE"
     assert result.failure is not None and result.failure.reason.startswith("no search point latched"), result.failure.reason

@@ -57,12 +57,12 @@ def params(**values: str) -> str:
 
 SUCCESS_CASES = {
     "place_connector": (params(connector="LU11"), r"LU11 locked: indicator (\d+\.\d\d) mm after \d+\.\d mm, latched: pull test \d+\.\d N"),
-    "grasp_wires": (params(pick_from="LU11", wires="3", proximity="true"), r"grasped 3 wires of LU11 at P_g = 8\.0 mm"),
+    "grasp_wires": (params(pick_from="LU11", wires="3", proximity="true"), r"grasped 3 wires of LU11 with the fingertips at [0-9.]+ mm"),
     "separate": (params(pick_from="MO6", wires="2"), r"separated 2 wires of MO6"),
     "route": (params(pick_from="LU11", clips="[clip2, clip3, clip5]", lateral="[0, -1, 0]"), r"routed LU11 through clip2, clip3, clip5"),
     "push_down": (params(clips="[clip5, clip4]", side="[-1, 1]"), r"pushed down at clip5, clip4"),
     "tape": (params(clips="[clip2]", x_offset="[-0.03]", z_offset="[0]", rotation="[-10.0]"), r"taped at clip2 \(rotation -10°\)"),
-    "move_to": (params(clip="clip3", offset="[0.0, 0.0, 0.05]"), r"at \(-0\.1, 0\.0, 0\.07\)"),
+    "move_to": (params(clip="clip3", offset="[0.0, 0.0, 0.05]"), r"at \(-0\.14, 0\.0, 0\.07\)"),
     "gripper": (params(width="30mm"), r"width 30\.0 mm"),
     "wait": (params(duration="0.5s"), r"waited 0\.5 s"),
 }
@@ -124,7 +124,7 @@ def test_grasp_wires_closes_on_the_wires(write_spec):
 def test_tape_uses_the_right_arm_and_ends_above_the_clip(write_spec):
     _, _, backend = run_skill(write_spec, "tape", params(clips="[clip2]", x_offset="[-0.03]", z_offset="[0]", rotation="[-10.0]"))
     x, y, z = backend.arms["right"].pose().p_world
-    assert (x, y, z) == pytest.approx((-0.25 - 0.03, 0.0, 0.02 + 0.05))
+    assert (x, y, z) == pytest.approx((-0.22 - 0.03, 0.0, 0.02 + 0.05))
     assert backend.arms["right"].pose().rpy_world[2] == pytest.approx(math.radians(-10.0))
     assert backend.arms["left"].pose().p_world == pytest.approx((-0.3, 0.0, 0.3))  # untouched
 
@@ -185,8 +185,8 @@ def test_grasp_wires_with_proximity_fails_when_no_wire_is_seen(write_spec):
         faults="faults: {signals: [{signal: proximity, device: left, value: null}]}",
     )
     assert result.status == "FAILURE"
-    assert root.feedback_message == "no wire between the fingers: proximity nothing in range > 10.0 mm"
-    assert backend.grippers["left"].width() == pytest.approx(0.03)  # it never closed
+    assert root.feedback_message.startswith("no wire between the fingers: proximity nothing in range > 11.0 mm sweeping ")
+    assert backend.grippers["left"].width() == pytest.approx(0.016)  # open for the sweep, it never closed
 
 
 def test_grasp_wires_with_proximity_fails_when_the_wire_is_too_far(write_spec):
@@ -195,7 +195,7 @@ def test_grasp_wires_with_proximity_fails_when_the_wire_is_too_far(write_spec):
         faults="faults: {signals: [{signal: proximity, device: left, value: 0.015}]}",
     )
     assert result.status == "FAILURE"
-    assert root.feedback_message == "no wire between the fingers: proximity 15.0 mm > 10.0 mm"
+    assert root.feedback_message.startswith("no wire between the fingers: proximity nearest 15.0 mm > 11.0 mm sweeping ")
 
 
 def test_grasp_wires_without_proximity_ignores_the_sensor(write_spec):

@@ -55,6 +55,16 @@ def test_the_ground_truth_counts_assembled_trials_and_false_successes() -> None:
     assert (data["all_locked"], data["false_successes"]) == (2, [1])
 
 
+def test_the_ground_truth_counts_the_wires_each_clip_retains() -> None:
+    clips = [{"clip2": ["LU11/wire0", "LU11/wire1"], "clip3": []}, {"clip2": ["LU11/wire0"], "clip3": []}, {"clip2": [], "clip3": []}]
+    trials = [Trial(i, i, "FAILURE", 1.0, 0.1, f"t{i}.mcap", 0.01, truth={"connectors_locked": {"LU11": True}, "clips": c})
+              for i, c in enumerate(clips)]
+    result = CampaignResult("s.yaml", "sim", 0, 2, False, "out", trials, 1.0)
+    assert result.clips_retained() == {"clip2": {"trials": 2, "wires_mean": 1.0}, "clip3": {"trials": 0, "wires_mean": 0.0}}
+    assert result.to_json()["clips_retained"]["clip2"]["trials"] == 2
+
+
 def test_without_ground_truth_there_is_nothing_to_count() -> None:
     result = CampaignResult("s.yaml", "dryrun", 0, 1, False, "out", [Trial(0, 0, "SUCCESS", 1.0, 0.1, "t.mcap", 0.0)], 1.0)
     assert result.all_locked() is None
+    assert result.clips_retained() == {}

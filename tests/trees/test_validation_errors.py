@@ -76,6 +76,19 @@ def test_boolean_version_is_unsupported(write_spec: WriteSpec) -> None:
     check(the_error(path, "tactree"), path, 1, 10, "unsupported spec version `True`")
 
 
+def test_a_mapping_as_version_is_named_not_dumped(write_spec: WriteSpec) -> None:
+    path = write_spec("""
+        tactree:
+          sequence: [{skill: wait, duration: 1s}]
+        tree:
+          skill: wait
+          duration: 1s
+        """)
+    error = the_error(path, "tactree")
+    check(error, path, 2, 3, "unsupported spec version `a mapping`", "reads version 1")
+    assert "Located" not in error.message
+
+
 def test_unknown_top_level_key(write_spec: WriteSpec) -> None:
     path = write_spec("""
         tactree: 1
