@@ -15,6 +15,7 @@ from typing import Annotated
 
 from pydantic import Field
 
+from tactree.planners.grasp_geometry import grasp_coordinate
 from tactree.skills.base import Program, SkillBehaviour, skill
 from tactree.skills.common import ArmName, GripForce, MotionParams, retreat
 from tactree.skills.route import connector_bundle
@@ -53,12 +54,14 @@ class GraspWires(SkillBehaviour):
         branch = cell.branches[p.pick_from]
         if p.wires > branch.wires:
             self.fail(f"branch `{p.pick_from}` has {branch.wires} wires, cannot grasp {p.wires}")
+        conn = cell.connector(p.pick_from)
+        depth = p.height if p.height is not None else grasp_coordinate(conn.length, conn.first_wire_offset, conn.pitch, p.wires)
         bundle = connector_bundle(cell, p.pick_from, p.standoff, p.wires)
         if p.height is not None:  # the given P_g replaces Eq. 3.5: the lowest wire taken one pitch above it
             centre = cell.holder_for(p.pick_from).pose.pose().p_world[2]
-            bundle = Bundle(bundle.at, bundle.top, centre - p.height + cell.connector(p.pick_from).pitch, bundle.floor)
+            bundle = Bundle(bundle.at, bundle.top, centre - p.height + conn.pitch, bundle.floor)
         tip = yield from take_wires(self, arm, gripper, bundle, proximity=p.proximity, max_distance=p.max_distance,
                                     speed=p.speed, approach_height=p.approach_height)
         yield gripper.move(0.0, 0.05, p.grip_force)
         yield from retreat(arm, 0.01, p.speed)
-        return f"grasped {p.wires} wires of {p.pick_from} with the fingertips at {tip * 1e3:.1f} mm"
+        return f"grasped {p.wires} wires of {p.pick_from} at P_g = {depth * 1e3:.1f} mm (fingertips at {tip * 1e3:.1f} mm)"

@@ -52,11 +52,12 @@ class PushDown(SkillBehaviour):
     def program(self) -> Program:
         p = self.params
         arm = self.ctx.backend.arms[p.arm]
-        yield self.ctx.backend.grippers[p.arm].move(0.0, 0.05, 20.0)
-        for clip, side in zip(p.clips, p.side, strict=True):
+        for k, (clip, side) in enumerate(zip(p.clips, p.side, strict=True)):
             seat = self.ctx.cell.clip_pose(clip)
             at = seat.offset(tuple(seat.rotation()[:, 0] * side * p.side_offset))
             yield arm.move_to(fingertip_pose(at, seat.p_world[2] + p.approach_height), p.speed)
+            if k == 0:  # closed, the fingertips are one pusher (closed over the clip, not over what the arm left behind)
+                yield self.ctx.backend.grippers[p.arm].move(0.0, 0.05, 20.0)
             yield arm.move_to(fingertip_pose(at, seat.p_world[2] + CLEAR_TOP), p.speed)
             yield arm.move_to(fingertip_pose(at, seat.p_world[2] - p.depth), p.push_speed)
             yield from retreat(arm, p.approach_height, p.speed)

@@ -57,7 +57,7 @@ def params(**values: str) -> str:
 
 SUCCESS_CASES = {
     "place_connector": (params(connector="LU11"), r"LU11 locked: indicator (\d+\.\d\d) mm after \d+\.\d mm, latched: pull test \d+\.\d N"),
-    "grasp_wires": (params(pick_from="LU11", wires="3", proximity="true"), r"grasped 3 wires of LU11 with the fingertips at [0-9.]+ mm"),
+    "grasp_wires": (params(pick_from="LU11", wires="3", proximity="true"), r"grasped 3 wires of LU11 at P_g = 8\.0 mm \(fingertips at [0-9.]+ mm\)"),
     "separate": (params(pick_from="MO6", wires="2"), r"separated 2 wires of MO6"),
     "route": (params(pick_from="LU11", clips="[clip2, clip3, clip5]", lateral="[0, -1, 0]"), r"routed LU11 through clip2, clip3, clip5"),
     "push_down": (params(clips="[clip5, clip4]", side="[-1, 1]"), r"pushed down at clip5, clip4"),

@@ -154,9 +154,12 @@ def test_planner_out_feeds_a_skill_param_at_run_time(write_spec):
     assert planned == pytest.approx(0.003)
     assert grasp.params.height == pytest.approx(planned)
     assert py_trees.blackboard.Blackboard.get("/tactree/lu11_grasp_z") == pytest.approx(planned)
-    assert grasp.feedback_message == "grasped 3 wires of LU11 at P_g = 3.0 mm"
-    # the motion used it: grasp at holder z (0.03 m) + P_g, then retreat 10 mm
-    assert backend.arms["left"].pose().p_world[2] == pytest.approx(0.03 + planned + 0.01)
+    assert grasp.feedback_message == "grasped 3 wires of LU11 at P_g = 3.0 mm (fingertips at 28.0 mm)"
+    # the motion used it: the lowest wire taken one pitch above the depth P_g below the holder (0.03 m), the
+    # fingertips 4 mm under it and the tool centre 14 mm above them, then the 10 mm retreat
+    tip = 0.03 - planned + 0.005 - 0.004
+    assert tip == pytest.approx(0.028)
+    assert backend.arms["left"].pose().p_world[2] == pytest.approx(tip + 0.014 + 0.01)
 
 
 def test_key_read_before_it_is_written_fails_the_reading_node(write_spec):

@@ -431,7 +431,9 @@ def test_origin_labels_on_the_shipped_demo() -> None:
     assert [c.name for c in place.children] == ["Insert LU11", "Search seat of LU11"]
     assert [params_of(c)["indicator_threshold"] for c in place.children] == [pytest.approx(0.2e-3)] * 2
     route = tree.children[3]
-    assert [c.name for c in route.children] == ["Route LU11 wires", "Push LU11 wires down"]
+    assert route.children[0].kind == "selector"
+    assert [c.name for c in route.children[0].children] == ["Route LU11 wires", "Re-route LU11 wires"]
+    assert route.children[1].name == "Push LU11 wires down"
     assert params_of(route.children[1])["side"] == [-1, -1, -1]
     assert all(n.origin is None for n in tree.children[4].walk())
 
