@@ -3,7 +3,9 @@
 * The routing arm's parallel gripper with the sensorized finger of §3.3.2: a
   compliant pad over a 6×2 taxel array (3.55 mm pitch, ≈ 22.6 × 8.4 mm²) and
   a time-of-flight sensor between two "fingernail" teeth at the fingertip,
-  looking across the gap at the other finger; the second finger is passive.
+  looking across the gap at the other finger; the second finger is passive,
+  with a sprung hook at its tip that closes the gap under wires held loosely
+  between the fingers (so they slide through without dropping out).
   One force-limited position servo drives both fingers through a joint
   coupling (the squeeze is set per command), so grasps self-centre.
 * The taping gun of §3.3.6 on the other arm: a housing and a C-shaped rotor
@@ -33,13 +35,14 @@ FINGER_STROKE = 0.0425
 PAD_FRICTION = 0.7
 """Pad friction: with 20 N squeeze on each side a held part slips at 2·0.7·20 = 28 N, the pull-test slip of Fig. 3.4."""
 HOOK_PROUD = 0.003
-"""How far the passive finger's sprung fingertip hook stands proud of its pad [m]: on wires held in the slide
-gap (:data:`SLIDE_GAP`) it closes the channel under them to less than a wire's width, so a pull toward the
-fingertips cannot drag them out; a part squeezed between the pads pushes it flush."""
+"""How far the passive finger's sprung fingertip hook stands proud of its pad [m]: on wires held in the 3 mm slide
+gap of :mod:`tactree.skills.wire_grasp` it closes the channel under them, so a pull toward the fingertips cannot
+drag them out; a part squeezed between the pads pushes it flush."""
 HOOK_SPRING = 200.0
 """Stiffness of the hook's return spring [N/m]."""
 HOOK_PRELOAD = 1.0
-"""Force holding the hook out [N]: a wire pulled against it does not push it back; a squeezed part does (≤ 4.5 N)."""
+"""Force holding the hook out [N], 1.6 N when pushed flush: weak enough not to tilt a squeezed housing (3 N and more
+broke every insertion); the ramp of its top, not the spring, keeps wires from pushing it back."""
 HOOK_RAMP = np.radians(25.0)
 """Slope of the hook's top face down toward its own finger: a wire pressing on it pushes it further out (so the weak
 spring, which must not tilt a squeezed housing, is not what holds the wires), a part pushing on its side pushes it in."""

@@ -10,17 +10,22 @@ before it (the *anchor*), the gripper:
    fingertips ``carry`` above its channel — while the wires slide through
    the fingers, so the length between anchor and gripper pays out;
 3. clamps them and makes the circular motion that keeps them taut while it
-   lowers them into the clip's V-shaped mouth (tool turned by ``rotation``,
-   ``up_hole``: the circle ends under the channel, pulling the wires up into
-   it), with the optional sideways step of Fig. 3.10 (``lateral``);
+   lowers them into the clip's V-shaped mouth: a circle about the anchor, so
+   the wire's length stays the same, aimed at the channel's centre or, with
+   ``up_hole``, ``entry_depth`` under it so the taut wires press into its
+   neck (tool turned by ``rotation``), then the optional sideways step of
+   Fig. 3.10 (``lateral``);
 4. checks the clamp closed on wires: fingers that shut to less than a wire
    mean the wires slipped out on the way (the thesis's "wire slip during
    routing", §3.4.2), and the skill fails there, naming the clip;
 5. lets go, and pushes the wires through the clip's neck with the closed
    fingertips ``push_offset`` past the clip, as PD does.
 
-A failure leaves the wires where they are, so a recovery (take them again at
-the same anchor) can go on from the clip that failed.
+A failure leaves the wires where they are, so a recovery can take them again
+and route anew (the shipped one, ``route_branch`` in ``lib/harness_ops.yaml``,
+starts over from the connector and passes through the clips already done).
+Nothing here sees whether a clip retained the wires: that needs the clip
+inspection.
 """
 
 from __future__ import annotations
