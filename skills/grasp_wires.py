@@ -19,7 +19,7 @@ from tactree.planners.grasp_geometry import grasp_coordinate
 from tactree.skills.base import Program, SkillBehaviour, skill
 from tactree.skills.common import ArmName, GripForce, MotionParams, retreat
 from tactree.skills.route import connector_bundle
-from tactree.skills.wire_grasp import Bundle, take_wires
+from tactree.skills.wire_grasp import take_wires
 from tactree.trees.refs import BranchName
 from tactree.trees.units import Length, LengthMM
 
@@ -56,10 +56,7 @@ class GraspWires(SkillBehaviour):
             self.fail(f"branch `{p.pick_from}` has {branch.wires} wires, cannot grasp {p.wires}")
         conn = cell.connector(p.pick_from)
         depth = p.height if p.height is not None else grasp_coordinate(conn.length, conn.first_wire_offset, conn.pitch, p.wires)
-        bundle = connector_bundle(cell, p.pick_from, p.standoff, p.wires)
-        if p.height is not None:  # the given P_g replaces Eq. 3.5: the lowest wire taken one pitch above it
-            centre = cell.holder_for(p.pick_from).pose.pose().p_world[2]
-            bundle = Bundle(bundle.at, bundle.top, centre - p.height + conn.pitch, bundle.floor)
+        bundle = connector_bundle(cell, p.pick_from, p.standoff, p.wires, depth)
         tip = yield from take_wires(self, arm, gripper, bundle, proximity=p.proximity, max_distance=p.max_distance,
                                     speed=p.speed, approach_height=p.approach_height)
         yield gripper.move(0.0, 0.05, p.grip_force)

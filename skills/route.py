@@ -104,14 +104,16 @@ def taut_arc(anchor: np.ndarray, held: np.ndarray, target: np.ndarray, steps: in
     return out
 
 
-def connector_bundle(cell: Cell, branch: str, standoff: float, wires: int | None = None) -> Bundle:
+def connector_bundle(cell: Cell, branch: str, standoff: float, wires: int | None = None, depth: float | None = None) -> Bundle:
     """The top ``wires`` wires (all by default) of ``branch`` just past its locked connector's back face: the
-    exits l/2 − e − p·k counted from the housing's top, so the lowest taken lies above the depth P_g of Eq. 3.5."""
+    exits l/2 − e − p·k counted from the housing's top, so the lowest taken lies one pitch above the depth
+    ``depth`` below the centre (P_g of Eq. 3.5 when not given)."""
     conn = cell.connector(branch)
     holder = cell.holder_for(branch).pose.pose()
     n = cell.branches[branch].wires if wires is None else wires
+    below = grasp_coordinate(conn.length, conn.first_wire_offset, conn.pitch, n) if depth is None else depth
     top = holder.p_world[2] + 0.5 * conn.length - conn.first_wire_offset
-    bottom = holder.p_world[2] - grasp_coordinate(conn.length, conn.first_wire_offset, conn.pitch, n) + conn.pitch
+    bottom = holder.p_world[2] - below + conn.pitch
     return Bundle(holder.offset((conn.depth / 2 + standoff, 0.0, 0.0)), top, bottom, cell.board.height + BOARD_CLEARANCE)
 
 
