@@ -127,6 +127,7 @@ def tick_by_hand(write_spec, text: str, max_ticks: int = 1000) -> tuple[tactree.
             })
             if root.status != Status.RUNNING:
                 return spec, root, history
+            workers.drain(timeout=5.0)  # as the runner does before stepping: a planner's result is seen on the next tick
             backend.step(PERIOD)
     finally:
         monitor.close()
