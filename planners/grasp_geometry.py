@@ -4,13 +4,15 @@ from __future__ import annotations
 
 from typing import Annotated
 
+import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
 from tactree.context import RunContext
 from tactree.registry import PlannerInfo
+from tactree.sim.cell_description import ConnectorType
 from tactree.trees.refs import BranchName
 
-__all__ = ["grasp_coordinate", "GraspHeight", "PLANNER"]
+__all__ = ["grasp_coordinate", "exit_heights", "GraspHeight", "PLANNER"]
 
 
 def grasp_coordinate(length: float, first_offset: float, pitch: float, wires: int) -> float:
@@ -20,6 +22,12 @@ def grasp_coordinate(length: float, first_offset: float, pitch: float, wires: in
     first wire, ``pitch`` the wire pitch p, ``wires`` the number n to grasp.
     """
     return -0.5 * length + first_offset + pitch * wires
+
+
+def exit_heights(conn: ConnectorType, wires: int) -> np.ndarray:
+    """Heights of a connector's wire exits above the housing centre, counted from its top face (the gripper's
+    side): l/2 − e − p·k, so the n top wires lie above the depth P_g = −0.5·l + e + p·n of Eq. 3.5 below the centre."""
+    return 0.5 * conn.length - conn.first_wire_offset - conn.pitch * np.arange(wires)
 
 
 class GraspHeight(BaseModel):

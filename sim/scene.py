@@ -23,6 +23,7 @@ import mujoco
 import numpy as np
 
 from tactree.errors import BackendError
+from tactree.planners.grasp_geometry import exit_heights
 from tactree.sim.cell_description import Cell, ConnectorType
 from tactree.sim.end_effectors import GripperParts, GunParts, add_gripper, add_taping_gun
 from tactree.sim.faults import FaultSample
@@ -31,7 +32,7 @@ from tactree.sim.spatial import quat_from_matrix, quat_from_rpy, rot_z, rpy_matr
 from tactree.sim.ur5e import ARM_COLLISION, ENV_COLLISION, HOLDER_COLLISION, WIRE_COLLISION, add_ur5e
 from tactree.sim.wires import WireChain, add_wire
 
-__all__ = ["ArmParts", "CellScene", "build_scene", "PLATE_HEIGHT", "LATCH_LIP", "connector_exit_heights"]
+__all__ = ["ArmParts", "CellScene", "build_scene", "PLATE_HEIGHT", "LATCH_LIP"]
 
 PLATE_HEIGHT = 0.0035
 """Height of the latch plate at the bottom of every connector housing, the part the holder's tabs hook over [m]."""
@@ -83,12 +84,6 @@ class CellScene:
     """Adhesion actuators of the warehouse shelves (switched on for the whole run)."""
     tape_welds: dict[str, str] = field(default_factory=dict)
     """Wire segment body → the (inactive) weld that tapes it in place."""
-
-
-def connector_exit_heights(conn: ConnectorType, wires: int) -> np.ndarray:
-    """Heights of the wire exits above the housing centre, counted from its top face (the gripper's side):
-    l/2 − e − p·k, so n wires lie above the depth P_g = −0.5·l + e + p·n of Eq. 3.5 below the centre."""
-    return 0.5 * conn.length - conn.first_wire_offset - conn.pitch * np.arange(wires)
 
 
 def _placed(xyz: list[float], rpy: list[float], offset: tuple[np.ndarray, float]) -> tuple[np.ndarray, np.ndarray]:
@@ -214,7 +209,7 @@ def _add_branches(spec: mujoco.MjSpec, world: mujoco.MjsBody, cell: Cell, sample
         magnet.ctrlrange = [0.0, 1.0]
         magnet.ctrllimited = mujoco.mjtLimited.mjLIMITED_TRUE
         scene.magnets.append(magnet.name)
-        exits = connector_exit_heights(conn, branch.wires)
+        exits = exit_heights(conn, branch.wires)
         body = _add_connector(world, f"{name}/connector", pos, quat_from_matrix(rot), conn)
         scene.connectors[name] = body.name
         for k, z in enumerate(exits):

@@ -18,8 +18,7 @@ from pydantic import Field
 from tactree.planners.grasp_geometry import grasp_coordinate
 from tactree.skills.base import Program, SkillBehaviour, skill
 from tactree.skills.common import ArmName, GripForce, MotionParams, retreat
-from tactree.skills.route import connector_bundle
-from tactree.skills.wire_grasp import take_wires
+from tactree.skills.wire_grasp import connector_bundle, take_wires
 from tactree.trees.refs import BranchName
 from tactree.trees.units import Length, LengthMM
 

@@ -38,30 +38,24 @@ from pydantic import Field
 
 from tactree.backend import FINGERTIP_DEPTH, Pose
 from tactree.errors import SkillFailure
-from tactree.planners.grasp_geometry import grasp_coordinate
-from tactree.sim.cell_description import Cell
 from tactree.skills.base import Program, SkillBehaviour, skill
 from tactree.skills.common import SNAG_DEBOUNCE, ArmName, MotionParams
-from tactree.skills.wire_grasp import OPEN_WIDTH, Bundle, fingertip_pose, take_wires
+from tactree.skills.wire_grasp import OPEN_WIDTH, board_floor, clip_bundle, connector_bundle, connector_exit, fingertip_pose, take_wires
 from tactree.trees.refs import BranchName, ClipName
 from tactree.trees.units import AngleDeg, Force, Length, LengthMM, Velocity
 
-__all__ = ["Route", "RouteParams", "taut_arc", "connector_bundle", "connector_exit", "clip_bundle"]
+__all__ = ["Route", "RouteParams", "taut_arc"]
 
 Vec3 = Annotated[list[Length], Field(min_length=3, max_length=3)]
 
 PRE_POSITION = 0.02
 """The first linear move ends this far before the clip (plus ``offset``) [m]."""
-CLIP_EXIT = 0.02
-"""Where the wires are taken again after a clip: this far past its centre along the route [m]."""
 WIRE_ABOVE_TIP = 0.004
 """Height of the wires held in the slide gap above the fingertips (on the hook) [m]."""
 ARC_STEPS = 4
 """Waypoints of the circular entry."""
 MIN_CLAMPED = 0.0015
 """Clamped fingers closer than this hold no wire (a wire is 2.4 mm thick) [m]."""
-BOARD_CLEARANCE = 0.004
-"""Lowest the fingertips go above the board [m]."""
 
 
 class RouteParams(MotionParams):
@@ -104,34 +98,6 @@ def taut_arc(anchor: np.ndarray, held: np.ndarray, target: np.ndarray, steps: in
     return out
 
 
-def connector_bundle(cell: Cell, branch: str, standoff: float, wires: int | None = None, depth: float | None = None) -> Bundle:
-    """The top ``wires`` wires (all by default) of ``branch`` just past its locked connector's back face: the
-    exits l/2 − e − p·k counted from the housing's top, so the lowest taken lies one pitch above the depth
-    ``depth`` below the centre (P_g of Eq. 3.5 when not given)."""
-    conn = cell.connector(branch)
-    holder = cell.holder_for(branch).pose.pose()
-    n = cell.branches[branch].wires if wires is None else wires
-    below = grasp_coordinate(conn.length, conn.first_wire_offset, conn.pitch, n) if depth is None else depth
-    top = holder.p_world[2] + 0.5 * conn.length - conn.first_wire_offset
-    bottom = holder.p_world[2] - below + conn.pitch
-    return Bundle(holder.offset((conn.depth / 2 + standoff, 0.0, 0.0)), top, bottom, cell.board.height + BOARD_CLEARANCE)
-
-
-def connector_exit(cell: Cell, branch: str) -> np.ndarray:
-    """Where ``branch``'s wires leave its locked connector: the back face, at the middle exit's height [m]."""
-    conn = cell.connector(branch)
-    holder = cell.holder_for(branch).pose.pose()
-    middle = 0.5 * conn.length - conn.first_wire_offset - conn.pitch * (cell.branches[branch].wires - 1) / 2
-    return np.asarray(holder.offset((conn.depth / 2, 0.0, middle)).p_world)
-
-
-def clip_bundle(cell: Cell, clip: str) -> Bundle:
-    """The wires leaving ``clip`` along its channel: up to two layers on the channel's floor."""
-    seat = cell.clip_pose(clip)
-    z = seat.p_world[2]
-    return Bundle(seat.offset(tuple(seat.rotation()[:, 0] * CLIP_EXIT)), z + 2 * cell.wire.radius, z, cell.board.height + BOARD_CLEARANCE)
-
-
 @skill(
     "route",
     params=RouteParams,
@@ -148,7 +114,7 @@ class Route(SkillBehaviour):
         arm, gripper = self.ctx.backend.arms[p.arm], self.ctx.backend.grippers[p.arm]
         bundle = connector_bundle(cell, p.pick_from, p.standoff)
         anchor = connector_exit(cell, p.pick_from)
-        floor = cell.board.height + BOARD_CLEARANCE
+        floor = board_floor(cell)
         for clip in p.clips:
             seat = cell.clip_pose(clip)
             axis = seat.rotation()[:, 0]

@@ -24,9 +24,12 @@ import numpy as np
 
 from tactree.backend import FINGERTIP_DEPTH, Arm, Gripper, Pose
 from tactree.errors import SkillFailure
+from tactree.planners.grasp_geometry import exit_heights, grasp_coordinate
+from tactree.sim.cell_description import Cell
 from tactree.skills.base import Program, SkillBehaviour
 
-__all__ = ["OPEN_WIDTH", "SLIDE_GAP", "Bundle", "take_wires", "fingertip_pose"]
+__all__ = ["OPEN_WIDTH", "SLIDE_GAP", "Bundle", "take_wires", "fingertip_pose", "board_floor", "connector_bundle", "connector_exit",
+           "clip_bundle"]
 
 OPEN_WIDTH = 0.016
 """Finger opening while coming down around a bundle [m]: clear of a sagging wire, and a wire between the fingers
@@ -43,6 +46,10 @@ SWEEP_BELOW = 0.02
 """and ends this far under the expected bottom wire (or at the floor) [m]: room for sag."""
 SWEEP_SPEED = 0.02
 """Speed of the sweep [m/s]; at 50 Hz a reading every 0.4 mm, a third of a wire's radius."""
+CLIP_EXIT = 0.02
+"""Where the wires are taken again after a clip: this far past its centre along its channel [m]."""
+BOARD_CLEARANCE = 0.004
+"""Lowest the fingertips go above the board [m]."""
 SQUEEZE = 4.0
 """Force limit of the fingers closing to the slide gap [N]: wires that land side by side push them apart instead of being
 clamped (2·0.7·4 ≈ 6 N of friction at most), and the column they then settle into slides freely."""
@@ -67,6 +74,39 @@ def fingertip_pose(at: Pose, fingertip_z: float) -> Pose:
     """The tool pose that puts the fingertips at height ``fingertip_z`` above ``at``'s x, y (tool pointing down)."""
     x, y, _ = at.p_world
     return Pose((x, y, fingertip_z + FINGERTIP_DEPTH), at.rpy_world)
+
+
+def board_floor(cell: Cell) -> float:
+    """The lowest the fingertips go: BOARD_CLEARANCE over the board [m]."""
+    return cell.board.height + BOARD_CLEARANCE
+
+
+def connector_bundle(cell: Cell, branch: str, standoff: float, wires: int | None = None, depth: float | None = None) -> Bundle:
+    """The top ``wires`` wires (all by default) of ``branch`` just past its locked connector's back face: the
+    exits l/2 − e − p·k counted from the housing's top, so the lowest taken lies one pitch above the depth
+    ``depth`` below the centre (P_g of Eq. 3.5 when not given)."""
+    conn = cell.connector(branch)
+    holder = cell.holder_for(branch).pose.pose()
+    n = cell.branches[branch].wires if wires is None else wires
+    below = grasp_coordinate(conn.length, conn.first_wire_offset, conn.pitch, n) if depth is None else depth
+    top = holder.p_world[2] + exit_heights(conn, 1)[0]
+    bottom = holder.p_world[2] - below + conn.pitch
+    return Bundle(holder.offset((conn.depth / 2 + standoff, 0.0, 0.0)), top, bottom, board_floor(cell))
+
+
+def connector_exit(cell: Cell, branch: str) -> np.ndarray:
+    """Where ``branch``'s wires leave its locked connector: the back face, at the middle exit's height [m]."""
+    conn = cell.connector(branch)
+    holder = cell.holder_for(branch).pose.pose()
+    middle = float(np.mean(exit_heights(conn, cell.branches[branch].wires)))
+    return np.asarray(holder.offset((conn.depth / 2, 0.0, middle)).p_world)
+
+
+def clip_bundle(cell: Cell, clip: str) -> Bundle:
+    """The wires leaving ``clip`` along its channel: up to two layers on the channel's floor."""
+    seat = cell.clip_pose(clip)
+    z = seat.p_world[2]
+    return Bundle(seat.offset(tuple(seat.rotation()[:, 0] * CLIP_EXIT)), z + 2 * cell.wire.radius, z, board_floor(cell))
 
 
 def take_wires(node: SkillBehaviour, arm: Arm, gripper: Gripper, bundle: Bundle, *, proximity: bool, max_distance: float,

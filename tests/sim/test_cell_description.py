@@ -85,11 +85,16 @@ def test_default_cell_describes_the_simulated_cell():
     assert cell.faults is None  # the shipped cell is the nominal one
 
 
-def test_cell_faults_block_is_checked_with_positions(tmp_path):
-    text = DEFAULT_CELL.read_text(encoding="utf-8") + "faults: {clip_pose: {position: 2}, tactile_noise: -1}\n"
+def _shipped_cell_with(tmp_path, faults: str):
+    """The shipped cell with a ``faults:`` line appended, loaded: (path, text, cell, errors)."""
+    text = DEFAULT_CELL.read_text(encoding="utf-8") + f"faults: {faults}\n"
     path = tmp_path / "cell.yaml"
     path.write_text(text, encoding="utf-8")
-    cell, errors = load(path)
+    return (path, text, *load(path))
+
+
+def test_cell_faults_block_is_checked_with_positions(tmp_path):
+    _, text, cell, errors = _shipped_cell_with(tmp_path, "{clip_pose: {position: 2}, tactile_noise: -1}")
     assert cell is None
     (error,) = errors
     assert error.path == "faults.tactile_noise"
@@ -97,9 +102,7 @@ def test_cell_faults_block_is_checked_with_positions(tmp_path):
 
 
 def test_cell_faults_block_is_read_in_si_units(tmp_path):
-    path = tmp_path / "cell.yaml"
-    path.write_text(DEFAULT_CELL.read_text(encoding="utf-8") + "faults: {clip_pose: {position: 2, yaw: 3}, dead_taxels: 2}\n", encoding="utf-8")
-    cell, _ = load(path)
+    _, _, cell, _ = _shipped_cell_with(tmp_path, "{clip_pose: {position: 2, yaw: 3}, dead_taxels: 2}")
     assert cell.faults.clip_pose.position == pytest.approx(0.002)  # bare mm
     assert cell.faults.clip_pose.yaw == pytest.approx(math.radians(3))  # bare degrees
     assert cell.faults.dead_taxels == 2
@@ -107,10 +110,7 @@ def test_cell_faults_block_is_read_in_si_units(tmp_path):
 
 def test_cell_faults_shift_must_aim_at_the_cells_own_bodies(tmp_path):
     """The cell's own ``faults.shift`` is checked when the cell loads, at the unknown name (it was an internal error when the sim started)."""
-    text = DEFAULT_CELL.read_text(encoding="utf-8") + "faults: {shift: {holder_LU11: [1, 0, 0], holder_LU12: [2, 0, 0]}}\n"
-    path = tmp_path / "cell.yaml"
-    path.write_text(text, encoding="utf-8")
-    cell, errors = load(path)
+    path, _, cell, errors = _shipped_cell_with(tmp_path, "{shift: {holder_LU11: [1, 0, 0], holder_LU12: [2, 0, 0]}}")
     assert cell is None
     (error,) = errors
     assert error.path == "faults.shift.holder_LU12"
