@@ -28,9 +28,10 @@ from tactree.sim.scene import CellScene
 __all__ = ["SimGripper", "TapingGun", "DepthCamera"]
 
 STALL_SPEED = 2e-3
-"""Finger speed under which a closing finger counts as stalled on an object [m/s]."""
+"""Mean finger speed under which a closing finger counts as stalled on an object [m/s]."""
 STALL_TIME = 0.1
-"""How long the fingers must stall before a ``move`` is done [s]."""
+"""How long the fingers must stall before a ``move`` is done [s]: the width may change by at most
+STALL_SPEED · STALL_TIME over that window (a finger chattering on a wire still stalls)."""
 
 
 class SimGripper:
@@ -41,14 +42,14 @@ class SimGripper:
         self.name = name
         self.model, self.data, self._issue = model, data, issue
         self._qadr = np.array([model.joint(j).qposadr[0] for j in parts.joints])
-        self._dofadr = np.array([model.joint(j).dofadr[0] for j in parts.joints])
         self._act = model.actuator(parts.actuator).id
         self.taxels, self.tof = taxels, tof
         self._setpoint = float(data.qpos[self._qadr[0]])
         self._target = self._setpoint
         self._speed = 0.05
         self._command: Command | None = None
-        self._stalled_since: float | None = None
+        self._window: tuple[float, float] | None = None
+        """(start time, width then) of the current stall window."""
 
     def width(self) -> float:
         return float(self.data.qpos[self._qadr].sum())
@@ -62,7 +63,7 @@ class SimGripper:
         self._command = cmd
         self._target = float(np.clip(width / 2, 0.0, FINGER_STROKE))
         self._speed = max(float(speed), 1e-4) / 2
-        self._stalled_since = None
+        self._window = None
         # The one servo pushes both fingers through the coupling: it needs twice the squeeze.
         self.model.actuator_forcerange[self._act] = [-2 * max_force, 2 * max_force]
         return cmd
@@ -94,15 +95,16 @@ class SimGripper:
         if abs(self._setpoint - self._target) > 1e-9:
             return
         q = self.data.qpos[self._qadr]
+        width = self.width()
         if np.all(np.abs(q - self._target) < 5e-4):
             cmd.status = CommandStatus.SUCCEEDED
-        elif np.all(np.abs(self.data.qvel[self._dofadr]) < STALL_SPEED):
-            self._stalled_since = t if self._stalled_since is None else self._stalled_since
-            if t - self._stalled_since >= STALL_TIME:
+        elif self._window is None:
+            self._window = (t, width)
+        elif t - self._window[0] >= STALL_TIME - 1e-9:
+            if abs(width - self._window[1]) <= STALL_SPEED * STALL_TIME:
                 cmd.status = CommandStatus.SUCCEEDED
-                cmd.details["stalled_at"] = self.width()
-        else:
-            self._stalled_since = None
+                cmd.details["stalled_at"] = width
+            self._window = (t, width)
         if cmd.done:
             self._command = None
 

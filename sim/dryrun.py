@@ -1,7 +1,11 @@
 """The ``dryrun`` backend: a light kinematic world for tree-logic tests.
 
 Commands complete after their nominal duration (distance / speed), sensors
-return nominal values, and faults can be scripted. One contact model is kept
+return nominal values, and faults can be scripted. The wires lie where the
+cell says: a bundle at its connector's exit heights just past each holder,
+and one in each clip's channel next to the clip; the fingertip ToF reads
+``NOMINAL_PROXIMITY`` while its ray crosses one. Closing fingers stop at
+``HELD_WIDTH`` on whatever they reach (a connector, wires). One contact model is kept
 so insertion logic can be exercised: while the tool point is inside a
 holder's seat (within ``capture_radius`` of its axis), the sensorized
 finger's pressure pattern shifts in proportion to the depth reached in the
@@ -20,8 +24,9 @@ from typing import Annotated, Literal
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
-from tactree.backend import Command, CommandStatus, Pose, Wrench
+from tactree.backend import FINGERTIP_DEPTH, TOF_HEIGHT, Command, CommandStatus, Pose, Wrench
 from tactree.perception.tactile_indicator import TAXEL_COLS, TAXEL_ROWS, taxel_coordinates
+from tactree.planners.grasp_geometry import exit_heights
 from tactree.sim.cell_description import Cell, Holder
 from tactree.sim.command_ledger import CommandLedger
 from tactree.trees.units import Duration, Force, Length
@@ -146,7 +151,7 @@ class DryrunGripper(_Device):
     REST_VOLTAGE = 0.2
     """Voltage of an unloaded taxel [V]."""
     HELD_WIDTH = 0.002
-    """Where closing fingers stop when the proximity sensor sees something between them [m]."""
+    """Where closing fingers stop on something between them [m]."""
 
     def __init__(self, world: DryrunBackend, name: str, arm: DryrunArm) -> None:
         super().__init__(world, name)
@@ -164,7 +169,7 @@ class DryrunGripper(_Device):
             self._command.cancel()
         cmd = self._start("move", width=width, max_force=max_force)
         self._command = cmd if cmd.status is CommandStatus.RUNNING else None
-        holding = width < self.HELD_WIDTH and self.proximity() is not None
+        holding = width < self.HELD_WIDTH and self._closes_on_something()
         self._target = self.HELD_WIDTH if holding else float(width)
         self._speed = max(float(speed), 1e-6)
         return cmd
@@ -197,7 +202,20 @@ class DryrunGripper(_Device):
 
     def proximity(self) -> float | None:
         overrides = self.world._active_signals("proximity", self.name)
-        return overrides[0].value if overrides else self.world.NOMINAL_PROXIMITY
+        if overrides:
+            return overrides[0].value
+        band = self.world.wire_band(self.arm._p)
+        ray = self._fingertip() + TOF_HEIGHT
+        r = self.world.cell.wire.radius
+        return self.world.NOMINAL_PROXIMITY if band is not None and band[0] - r <= ray <= band[1] + r else None
+
+    def _fingertip(self) -> float:
+        return float(self.arm._p[2]) - FINGERTIP_DEPTH
+
+    def _closes_on_something(self) -> bool:
+        """Do closing fingers meet something? Yes, unless a scripted proximity signal says nothing is between them."""
+        overrides = self.world._active_signals("proximity", self.name)
+        return overrides[0].value is not None if overrides else True
 
     def stop(self) -> None:
         if self._command is not None:
@@ -258,6 +276,10 @@ class DryrunBackend(CommandLedger):
     """The last stretch of a seat, before the lock, where the tabs push back [m]."""
     NOMINAL_PROXIMITY = 0.006
     """Fingertip proximity reading with a wire between the fingers [m]."""
+    WIRE_REACH = 0.05
+    """How far along the wires from a holder's back face or a clip's centre they lie where the cell says [m]."""
+    WIRE_SPREAD = 0.01
+    """and how far across them [m]."""
     CAPTURE_RADIUS = 0.002
     """Lateral distance from a holder axis within which insertion engages [m]."""
     LATCH_MARGIN = 0.003
@@ -315,6 +337,24 @@ class DryrunBackend(CommandLedger):
                 if lift > 0.0:
                     return holder.axis() * self.LATCH_STIFFNESS * lift
         return np.zeros(3)
+
+    def wire_band(self, p: np.ndarray) -> tuple[float, float] | None:
+        """Heights of the lowest and highest wire centres of the bundle under the point ``p`` [m], ``None`` where none
+        lies: just past a holder (along world +x, the way the wires leave it) at its connector's exits, or along a
+        clip's channel on the channel's floor, up to two layers."""
+        r = self.cell.wire.radius
+        for holder in self.cell.holders.values():
+            conn = self.cell.connector(holder.branch)
+            back = np.asarray(holder.pose.xyz) + np.array([conn.depth / 2, 0.0, 0.0])
+            if 0.0 <= p[0] - back[0] <= self.WIRE_REACH and abs(p[1] - back[1]) <= self.WIRE_SPREAD:
+                exits = back[2] + np.asarray(exit_heights(conn, self.cell.branches[holder.branch].wires))
+                return float(exits.min()), float(exits.max())
+        for name in self.cell.clips:
+            seat = self.cell.clip_pose(name)
+            local = seat.rotation().T @ (np.asarray(p) - np.asarray(seat.p_world))
+            if abs(local[0]) <= self.WIRE_REACH and abs(local[1]) <= self.WIRE_SPREAD:
+                return seat.p_world[2], seat.p_world[2] + 2 * r
+        return None
 
     def _holder_frames(self, arm: DryrunArm) -> list[tuple[str, float, float, Holder]]:
         """Per holder: the held connector's distance past the seat entry along the axis, and across it [m]."""

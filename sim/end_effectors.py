@@ -23,7 +23,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from tactree.backend import FINGERTIP_DEPTH
+from tactree.backend import FINGERTIP_DEPTH, TOF_HEIGHT
 from tactree.sim.ur5e import ENV_COLLISION, WIRE_COLLISION
 
 __all__ = ["GripperParts", "GunParts", "add_gripper", "add_taping_gun", "PAD_HALF", "FINGER_STROKE"]
@@ -108,7 +108,7 @@ def add_gripper(spec: mujoco.MjSpec, flange: mujoco.MjsBody, prefix: str, fricti
         if sign > 0:
             pad_geom = pad.name
             # The VL6180X sits between the teeth and looks across the gap (its x axis) at the other finger.
-            site = finger.add_site(name=f"{prefix}/tof", pos=[0, 0.0003, _FINGER_LENGTH - 0.0014], quat=[np.cos(-np.pi / 4), 0, 0, np.sin(-np.pi / 4)])
+            site = finger.add_site(name=f"{prefix}/tof", pos=[0, 0.0003, _FINGER_LENGTH - TOF_HEIGHT], quat=[np.cos(-np.pi / 4), 0, 0, np.sin(-np.pi / 4)])
             tof_site = site.name
     # One force-limited servo drives finger a; finger b follows through a joint coupling, as a parallel
     # gripper's linkage does, so a grasp centres the part between the fingers.

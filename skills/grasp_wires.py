@@ -18,7 +18,7 @@ from pydantic import Field
 from tactree.planners.grasp_geometry import grasp_coordinate
 from tactree.skills.base import Program, SkillBehaviour, skill
 from tactree.skills.common import ArmName, GripForce, MotionParams, retreat
-from tactree.skills.wire_grasp import connector_bundle, take_wires
+from tactree.skills.wire_grasp import WIRE_DISTANCE, connector_bundle, take_wires
 from tactree.trees.refs import BranchName
 from tactree.trees.units import Length, LengthMM
 
@@ -29,7 +29,7 @@ class GraspWiresParams(MotionParams):
     pick_from: BranchName = Field(description="branch whose wires are grasped")
     wires: Annotated[int, Field(ge=1, le=64, description="number of wires n to grasp (Eq. 3.5)")]
     proximity: bool = Field(False, description="find the wires with the fingertip proximity sensor before closing")
-    max_distance: Annotated[LengthMM, Field(gt=0, description="proximity reading that counts as a wire (bare mm)")] = 11e-3
+    max_distance: Annotated[LengthMM, Field(gt=0, description="proximity reading that counts as a wire (bare mm)")] = WIRE_DISTANCE
     height: Length | None = Field(None, description="depth P_g of the fingertips below the connector's centre; Eq. 3.5 when not given")
     standoff: Annotated[Length, Field(gt=0, le=0.2, description="distance past the connector's back face")] = 0.025
     grip_force: GripForce = 10.0

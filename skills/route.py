@@ -19,13 +19,21 @@ before it (the *anchor*), the gripper:
    mean the wires slipped out on the way (the thesis's "wire slip during
    routing", §3.4.2), and the skill fails there, naming the clip;
 5. lets go, and pushes the wires through the clip's neck with the closed
-   fingertips ``push_offset`` past the clip, as PD does.
+   fingertips ``push_offset`` past the clip (or before it, ``push_side``), as PD does
+   (:mod:`tactree.skills.clip_push`);
+6. checks the clip holds them, with the ToF: a sweep ``CHECK_BEFORE``
+   before the clip must see them on the line from the anchor into its
+   channel; wires higher ride over the clip, lower ones missed it, and the
+   skill fails naming the clip and the heights seen
+   (:func:`retention_failure`).
 
-A failure leaves the wires where they are, so a recovery can take them again
-and route anew (the shipped one, ``route_branch`` in ``lib/harness_ops.yaml``,
-starts over from the connector and passes through the clips already done).
-Nothing here sees whether a clip retained the wires: that needs the clip
-inspection.
+A failure leaves the wires where they are. With ``resume``, R first looks
+at each clip in turn the same way and routes from the first one that does
+not hold the wires, taking them at the last one that does (or at the
+connector): the shipped recovery (``route_branch`` in
+``lib/harness_ops.yaml``) re-routes that way. Only the heights of the
+outermost wires are seen, not their number: a clip that holds some of the
+wires while the others run beside it at its height passes.
 """
 
 from __future__ import annotations
@@ -38,13 +46,28 @@ from pydantic import Field
 
 from tactree.backend import FINGERTIP_DEPTH, Pose
 from tactree.errors import SkillFailure
+from tactree.sim.cell_description import Cell
 from tactree.skills.base import Program, SkillBehaviour, skill
-from tactree.skills.common import SNAG_DEBOUNCE, ArmName, MotionParams
-from tactree.skills.wire_grasp import OPEN_WIDTH, board_floor, clip_bundle, connector_bundle, connector_exit, fingertip_pose, take_wires
+from tactree.skills.clip_push import MIN_PUSH_OFFSET, push_into_clip
+from tactree.skills.common import SNAG_DEBOUNCE, ArmName, MotionParams, retreat
+from tactree.skills.wire_grasp import (
+    CONNECTOR_STANDOFF,
+    OPEN_WIDTH,
+    WIRE_DISTANCE,
+    Bundle,
+    Sweep,
+    board_floor,
+    clip_bundle,
+    connector_bundle,
+    connector_exit,
+    fingertip_pose,
+    sweep_for_wires,
+    take_wires,
+)
 from tactree.trees.refs import BranchName, ClipName
 from tactree.trees.units import AngleDeg, Force, Length, LengthMM, Velocity
 
-__all__ = ["Route", "RouteParams", "taut_arc"]
+__all__ = ["Route", "RouteParams", "taut_arc", "check_bundle", "retention_failure"]
 
 Vec3 = Annotated[list[Length], Field(min_length=3, max_length=3)]
 
@@ -56,6 +79,15 @@ ARC_STEPS = 4
 """Waypoints of the circular entry."""
 MIN_CLAMPED = 0.0015
 """Clamped fingers closer than this hold no wire (a wire is 2.4 mm thick) [m]."""
+CHECK_BEFORE = 0.013
+"""Where R looks for the wires a clip holds: this far before its centre, toward the anchor [m]. The fingers reach
+6 mm along the wires each side of the tool and the clip 4 mm each side of its centre, so they come down just clear
+of it; there a held wire runs straight from the anchor into the channel, while past the clip it goes wherever the
+gripper left it."""
+RETAINED_BAND = 0.003
+"""How far above or below the line from the anchor into a clip's channel the wires seen CHECK_BEFORE before it may
+lie and still count as held [m]; a wire riding over the clip's top (9 mm over the channel) or lying on the board
+(18 mm under it) is well outside."""
 
 
 class RouteParams(MotionParams):
@@ -68,15 +100,18 @@ class RouteParams(MotionParams):
     lateral_step: Annotated[Length, Field(ge=0, le=0.05, description="length of the sideways step")] = 0.01
     route_speed: Annotated[Velocity, Field(gt=0, le=0.3, description="speed while the wires slide or are under tension")] = 0.05
     proximity: bool = Field(True, description="find the wires with the fingertip ToF before taking them")
-    max_distance: Annotated[LengthMM, Field(gt=0, description="proximity reading that counts as a wire (bare mm)")] = 11e-3
-    standoff: Annotated[Length, Field(gt=0, le=0.1, description="where the wires are taken past the connector's back face")] = 0.025
+    max_distance: Annotated[LengthMM, Field(gt=0, description="proximity reading that counts as a wire (bare mm)")] = WIRE_DISTANCE
+    standoff: Annotated[Length, Field(gt=0, le=0.1, description="where the wires are taken past the connector's back face")] = CONNECTOR_STANDOFF
     carry: Annotated[Length, Field(ge=0, le=0.05, description="fingertip height above a clip's channel while the wires pass over it")] = 0.012
     overshoot: Annotated[Length, Field(ge=0.01, le=0.1, description="how far past the clip the wires are clamped")] = 0.03
     entry_depth: Annotated[Length, Field(ge=0, le=0.02, description="how far under the channel's centre the circular entry aims the wires (up_hole)")] = 0.004
     clamp_force: Annotated[Force, Field(gt=0, le=40, description="squeeze while the wires are pulled into the clip")] = 10.0
-    push_offset: Annotated[Length, Field(ge=0.006, le=0.05, description="where past the clip the fingertips push the wires in")] = 0.012
+    push_offset: Annotated[Length, Field(ge=MIN_PUSH_OFFSET, le=0.05, description="how far from the clip the fingertips push the wires in")] = 0.018
+    push_side: Literal[-1, 1] = Field(1, description="push before (−1, toward the anchor) or past (+1) each clip, as PD's `side`")
     push_depth: Annotated[Length, Field(ge=-0.01, le=0.01, description="how far under the channel's centre the fingertips push")] = 0.005
     push_speed: Annotated[Velocity, Field(gt=0, le=0.1, description="pushing speed")] = 0.01
+    resume: bool = Field(False, description="first look past each clip in turn with the ToF and route from the first that "
+                                            "does not hold the wires (a recovery after a failed R; needs proximity)")
     arm: ArmName = "left"
 
 
@@ -101,7 +136,7 @@ def taut_arc(anchor: np.ndarray, held: np.ndarray, target: np.ndarray, steps: in
 @skill(
     "route",
     params=RouteParams,
-    summary="R: route a branch's wires through clips: slide, circular entry, push in",
+    summary="R: route a branch's wires through clips: slide, circular entry, push in, check each clip holds them",
     resources={"arm": "{arm}", "gripper": "{arm}"},
     hold=[("force_below", {"arm": "{arm}", "limit": 28.0, "debounce": SNAG_DEBOUNCE})],
 )
@@ -112,38 +147,95 @@ class Route(SkillBehaviour):
         p = self.params
         cell = self.ctx.cell
         arm, gripper = self.ctx.backend.arms[p.arm], self.ctx.backend.grippers[p.arm]
-        bundle = connector_bundle(cell, p.pick_from, p.standoff)
-        anchor = connector_exit(cell, p.pick_from)
-        floor = board_floor(cell)
-        for clip in p.clips:
+        bundle, anchor = connector_bundle(cell, p.pick_from, p.standoff), connector_exit(cell, p.pick_from)
+        todo = list(p.clips)
+        if p.resume and p.proximity:
+            while todo and (yield from self._look(todo[0], anchor)) is None:
+                bundle, anchor = clip_bundle(cell, todo[0]), np.asarray(cell.clip_pose(todo[0]).p_world)
+                todo.pop(0)
+            if not todo:
+                return f"{p.pick_from}'s wires already in {', '.join(p.clips)}"
+        for clip in todo:
             seat = cell.clip_pose(clip)
-            axis = seat.rotation()[:, 0]
-            turned = Pose(seat.p_world, tuple(a + b for a, b in zip(seat.rpy_world, p.rotation, strict=True)))  # type: ignore[arg-type]
             yield from take_wires(self, arm, gripper, bundle.facing(seat), proximity=p.proximity, max_distance=p.max_distance,
                                   speed=p.speed, approach_height=p.approach_height)
-            over = seat.p_world[2] + p.carry
-            pre = seat.offset(tuple(seat.rotation() @ np.asarray(p.offset) - axis * PRE_POSITION))
-            yield arm.move_to(fingertip_pose(pre, over), p.route_speed)
-            past = fingertip_pose(Pose(seat.offset(tuple(axis * p.overshoot)).p_world, turned.rpy_world), over)
-            yield arm.move_to(past, p.route_speed)
-            yield gripper.move(0.0, 0.05, p.clamp_force)
-            target = np.asarray(seat.p_world) - np.array([0.0, 0.0, p.entry_depth if p.up_hole else 0.0])
-            held = np.asarray(arm.pose().p_world) - np.array([0.0, 0.0, FINGERTIP_DEPTH - WIRE_ABOVE_TIP])
-            for point in taut_arc(anchor, held, target):
-                tip = max(floor, float(point[2]) - WIRE_ABOVE_TIP)
-                yield arm.move_to(fingertip_pose(Pose(tuple(point), turned.rpy_world), tip), p.route_speed)
-            if any(p.lateral):
-                step = seat.rotation() @ (np.asarray(p.lateral, dtype=float) * p.lateral_step)
-                yield arm.move_to(arm.pose().offset(tuple(step)), p.route_speed)
-            if gripper.width() < MIN_CLAMPED:
-                raise SkillFailure(f"no wire in the fingers at {clip}: clamp closed to {gripper.width() * 1e3:.1f} mm "
-                                   f"< {MIN_CLAMPED * 1e3:.1f} mm (the wires slipped out on the way)")
-            yield gripper.move(OPEN_WIDTH + 0.014, 0.05, 20.0)
-            yield arm.move_to(arm.pose().offset((0.0, 0.0, p.approach_height)), p.speed)
-            yield gripper.move(0.0, 0.05, 20.0)
-            push = Pose(seat.offset(tuple(axis * p.push_offset)).p_world, seat.rpy_world)
-            yield arm.move_to(fingertip_pose(push, seat.p_world[2] + p.carry), p.speed)
-            yield arm.move_to(fingertip_pose(push, seat.p_world[2] - p.push_depth), p.push_speed)
-            yield arm.move_to(fingertip_pose(push, seat.p_world[2] + p.approach_height), p.speed)
+            yield from self._enter(seat, anchor, clip)
+            if p.proximity:
+                reason = yield from self._look(clip, anchor)
+                if reason is not None:
+                    raise SkillFailure(reason)
             bundle, anchor = clip_bundle(cell, clip), np.asarray(seat.p_world)
         return f"routed {p.pick_from} through {', '.join(p.clips)}"
+
+    def _look(self, clip: str, anchor: np.ndarray) -> Program:
+        """Sweep the ToF down CHECK_BEFORE before ``clip`` and go back up; returns why the clip does not hold the
+        wires coming from ``anchor`` (:func:`retention_failure`), or ``None`` when it does."""
+        p = self.params
+        cell = self.ctx.cell
+        arm = self.ctx.backend.arms[p.arm]
+        bundle = check_bundle(cell, clip, anchor)
+        sweep = yield from sweep_for_wires(self, arm, self.ctx.backend.grippers[p.arm], bundle, max_distance=p.max_distance,
+                                           speed=p.speed, approach_height=p.approach_height)
+        yield from retreat(arm, p.approach_height, p.speed)
+        return retention_failure(cell, clip, sweep, p.max_distance, bundle.bottom)
+
+    def _enter(self, seat: Pose, anchor: np.ndarray, clip: str) -> Program:
+        """Slide the wires held in the slide gap over ``seat`` and on past it, clamp them, bring them down into the
+        clip on the circle about ``anchor``, check they are still held, let go and push them through the neck."""
+        p = self.params
+        cell = self.ctx.cell
+        arm, gripper = self.ctx.backend.arms[p.arm], self.ctx.backend.grippers[p.arm]
+        axis = seat.rotation()[:, 0]
+        turned = Pose(seat.p_world, tuple(a + b for a, b in zip(seat.rpy_world, p.rotation, strict=True)))  # type: ignore[arg-type]
+        over = seat.p_world[2] + p.carry
+        pre = seat.offset(tuple(seat.rotation() @ np.asarray(p.offset) - axis * PRE_POSITION))
+        yield arm.move_to(fingertip_pose(pre, over), p.route_speed)
+        past = fingertip_pose(Pose(seat.offset(tuple(axis * p.overshoot)).p_world, turned.rpy_world), over)
+        yield arm.move_to(past, p.route_speed)
+        yield gripper.move(0.0, 0.05, p.clamp_force)
+        target = np.asarray(seat.p_world) - np.array([0.0, 0.0, p.entry_depth if p.up_hole else 0.0])
+        held = np.asarray(arm.pose().p_world) - np.array([0.0, 0.0, FINGERTIP_DEPTH - WIRE_ABOVE_TIP])
+        floor = board_floor(cell)
+        for point in taut_arc(anchor, held, target):
+            tip = max(floor, float(point[2]) - WIRE_ABOVE_TIP)
+            yield arm.move_to(fingertip_pose(Pose(tuple(point), turned.rpy_world), tip), p.route_speed)
+        if any(p.lateral):
+            step = seat.rotation() @ (np.asarray(p.lateral, dtype=float) * p.lateral_step)
+            yield arm.move_to(arm.pose().offset(tuple(step)), p.route_speed)
+        if gripper.width() < MIN_CLAMPED:
+            raise SkillFailure(f"no wire in the fingers at {clip}: clamp closed to {gripper.width() * 1e3:.1f} mm "
+                               f"< {MIN_CLAMPED * 1e3:.1f} mm (the wires slipped out on the way)")
+        yield gripper.move(OPEN_WIDTH + 0.014, 0.05, 20.0)
+        yield from retreat(arm, p.approach_height, p.speed)
+        yield gripper.move(0.0, 0.05, 20.0)
+        yield from push_into_clip(arm, seat, p.push_side * p.push_offset, p.push_depth, speed=p.speed, push_speed=p.push_speed,
+                                  approach_height=p.approach_height)
+        return None
+
+
+def check_bundle(cell: Cell, clip: str, anchor: np.ndarray) -> Bundle:
+    """Where the wires held by ``clip`` lie CHECK_BEFORE before it, on the straight line from ``anchor`` into its
+    channel: up to two layers over that line's height."""
+    seat = cell.clip_pose(clip)
+    centre = np.asarray(seat.p_world)
+    reach = float(np.linalg.norm((anchor - centre)[:2]))
+    z = centre[2] + (anchor[2] - centre[2]) * min(1.0, CHECK_BEFORE / max(reach, 1e-9))
+    at = seat.offset(tuple(-seat.rotation()[:, 0] * CHECK_BEFORE))
+    return Bundle(at, z + 2 * cell.wire.radius, z, board_floor(cell))
+
+
+def retention_failure(cell: Cell, clip: str, sweep: Sweep, max_distance: float, expected: float) -> str | None:
+    """Why the wires a ToF sweep saw CHECK_BEFORE before ``clip`` are not held by it, or ``None`` when they are.
+
+    There a held wire runs straight from its anchor into the channel, at ``expected`` (the lowest layer's centre)
+    up to one more layer (± RETAINED_BAND); a wire riding over the clip shows higher, one that missed it lower, and
+    none at all means none is there. Only the outermost wires' heights are seen, not how many there are."""
+    where = f"{CHECK_BEFORE * 1e3:.0f} mm before it"
+    if sweep.lowest is None:
+        return f"wires not retained by {clip}: no wire {where}: {sweep.nothing_seen(max_distance)}"
+    low, high = sweep.wire_centres(cell.wire.radius)
+    top = expected + 2 * cell.wire.radius
+    if low < expected - RETAINED_BAND or high > top + RETAINED_BAND:
+        return (f"wires not retained by {clip}: proximity saw wire centres at {low * 1e3:.1f}…{high * 1e3:.1f} mm "
+                f"{where}; held, they lie at {expected * 1e3:.1f}…{top * 1e3:.1f} mm (± {RETAINED_BAND * 1e3:.0f} mm)")
+    return None

@@ -10,8 +10,8 @@ slide through the fingers (routing pays them out that way) but cannot drop
 out past the fingertips. Closing harder (``clamp``) then holds them.
 
 With ``proximity`` the fingertip time-of-flight sensor finds the bundle
-instead of the cell data: the open fingers sweep down through it, every
-reading closer than ``max_distance`` marks a wire at that height, and the
+instead of the cell data: the open fingers sweep down through it, a run of
+readings closer than ``max_distance`` marks a wire at that height, and the
 fingertips close ``FINGER_CLEARANCE`` under the lowest one seen. A sweep
 that sees nothing fails, with the readings, before the fingers close.
 """
@@ -22,18 +22,24 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from tactree.backend import FINGERTIP_DEPTH, Arm, Gripper, Pose
+from tactree.backend import FINGERTIP_DEPTH, TOF_HEIGHT, Arm, Gripper, Pose
 from tactree.errors import SkillFailure
 from tactree.planners.grasp_geometry import exit_heights, grasp_coordinate
 from tactree.sim.cell_description import Cell
 from tactree.skills.base import Program, SkillBehaviour
 
-__all__ = ["OPEN_WIDTH", "SLIDE_GAP", "Bundle", "take_wires", "fingertip_pose", "board_floor", "connector_bundle", "connector_exit",
-           "clip_bundle"]
+__all__ = ["OPEN_WIDTH", "WIRE_DISTANCE", "CONNECTOR_STANDOFF", "SLIDE_GAP", "Bundle", "Sweep", "sweep_for_wires", "take_wires",
+           "fingertip_pose", "board_floor", "connector_bundle", "connector_exit", "clip_bundle"]
 
-OPEN_WIDTH = 0.016
-"""Finger opening while coming down around a bundle [m]: clear of a sagging wire, and a wire between the fingers
-is within the ToF's reach of the sensorized finger."""
+OPEN_WIDTH = 0.026
+"""Finger opening while coming down around a bundle [m]: wide enough to gather wires that fan out sideways from
+their anchor (by up to a centimetre 2 cm past a connector); closing to the slide gap lines them up."""
+WIRE_DISTANCE = 0.02
+"""Default ``max_distance`` of the sweeps [m]: a reading under it is a wire between the fingers; with nothing there
+the ToF reads the far finger's hook, OPEN_WIDTH − 3 mm away."""
+CONNECTOR_STANDOFF = 0.017
+"""Default distance past a connector's back face where the wires are taken [m]: the holder's tab posts stand 6.5 mm
+past that face and the fingers reach 6 mm along the wires each side of the tool; further out the wires fan out."""
 SLIDE_GAP = 0.003
 """Finger gap the wires slide through [m]: one wire wide plus play, so the bundle stands in a column."""
 FINGER_CLEARANCE = 0.002
@@ -46,8 +52,14 @@ SWEEP_BELOW = 0.02
 """and ends this far under the expected bottom wire (or at the floor) [m]: room for sag."""
 SWEEP_SPEED = 0.02
 """Speed of the sweep [m/s]; at 50 Hz a reading every 0.4 mm, a third of a wire's radius."""
+CONFIRM_READINGS = 3
+"""Consecutive readings under ``max_distance`` that make a wire [-]: a 2.4 mm wire gives about six at SWEEP_SPEED,
+while the ToF's noise (≈ 1 mm σ against a 2 mm margin to the far finger's hook) makes single short readings
+about one in forty, so a single reading would mark a wire in nearly every sweep. A dropout neither confirms nor
+breaks a run."""
 CLIP_EXIT = 0.02
-"""Where the wires are taken again after a clip: this far past its centre along its channel [m]."""
+"""Where the wires are taken again after a clip: this far past its centre along its channel [m] (nearer, lifting
+them to carry them over the next clip pulls them up out of this one)."""
 BOARD_CLEARANCE = 0.004
 """Lowest the fingertips go above the board [m]."""
 SQUEEZE = 4.0
@@ -109,44 +121,89 @@ def clip_bundle(cell: Cell, clip: str) -> Bundle:
     return Bundle(seat.offset(tuple(seat.rotation()[:, 0] * CLIP_EXIT)), z + 2 * cell.wire.radius, z, board_floor(cell))
 
 
-def take_wires(node: SkillBehaviour, arm: Arm, gripper: Gripper, bundle: Bundle, *, proximity: bool, max_distance: float,
-               speed: float, approach_height: float) -> Program:
-    """Come down open around ``bundle`` and close to the slide gap with the fingertips under its lowest wire.
+@dataclass(frozen=True)
+class Sweep:
+    """What a ToF sweep from ``start`` down to ``end`` (fingertip heights) saw [m]: the fingertip heights of the
+    highest and lowest readings that confirmed a wire (``None`` when none did) and the closest reading."""
 
-    Returns the fingertips' height [m]; fails (fingers still open) when the ToF sweep sees no wire.
-    """
+    start: float
+    end: float
+    highest: float | None
+    lowest: float | None
+    closest: float | None
+
+    def wire_centres(self, radius: float) -> tuple[float, float]:
+        """Heights of the lowest and highest wire centres seen [m]: the ray, TOF_HEIGHT over the fingertips, sees a
+        wire from one radius under its centre to one radius over it (a wire seen over less than its thickness gives
+        one height)."""
+        if self.lowest is None or self.highest is None:
+            raise ValueError("the sweep saw no wire")
+        low = self.lowest + TOF_HEIGHT + radius
+        return low, max(low, self.highest + TOF_HEIGHT - radius)
+
+    def nothing_seen(self, max_distance: float) -> str:
+        """Why the sweep counts as empty, for a failure reason."""
+        where = f"sweeping {self.start * 1e3:.0f}…{self.end * 1e3:.0f} mm"
+        if self.closest is None:
+            return f"proximity nothing in range {where}"
+        if self.closest <= max_distance:
+            return (f"proximity under {max_distance * 1e3:.1f} mm on fewer than {CONFIRM_READINGS} readings in a row "
+                    f"(nearest {self.closest * 1e3:.1f} mm) {where}")
+        return f"proximity nearest {self.closest * 1e3:.1f} mm > {max_distance * 1e3:.1f} mm {where}"
+
+
+def sweep_for_wires(node: SkillBehaviour, arm: Arm, gripper: Gripper, bundle: Bundle, *, max_distance: float, speed: float,
+                    approach_height: float) -> Program:
+    """Come down open over ``bundle`` and sweep the fingertips down through it with the ToF; returns the
+    :class:`Sweep`. A wire is confirmed by CONFIRM_READINGS consecutive readings under ``max_distance``."""
     start = bundle.top + SWEEP_ABOVE
     end = max(bundle.floor, bundle.bottom - SWEEP_BELOW)
     yield gripper.move(OPEN_WIDTH, 0.05, SQUEEZE)
     yield arm.move_to(fingertip_pose(bundle.at, start + approach_height), speed)
     yield arm.move_to(fingertip_pose(bundle.at, start), speed)
-    if proximity:
-        lowest, closest = yield from _sweep(node, arm, gripper, start, end, max_distance)
-        if lowest is None:
-            seen = "nothing in range" if closest is None else f"nearest {closest * 1e3:.1f} mm"
-            raise SkillFailure(f"no wire between the fingers: proximity {seen} > {max_distance * 1e3:.1f} mm "
-                               f"sweeping {start * 1e3:.0f}…{end * 1e3:.0f} mm")
-        tip = max(bundle.floor, lowest - FINGER_CLEARANCE)
-    else:
-        tip = max(bundle.floor, bundle.bottom - GEOMETRIC_CLEARANCE)
-    yield arm.move_to(fingertip_pose(bundle.at, tip), SWEEP_SPEED)
-    yield gripper.move(SLIDE_GAP, 0.05, SQUEEZE)
-    return tip
-
-
-def _sweep(node: SkillBehaviour, arm: Arm, gripper: Gripper, start: float, end: float,
-           max_distance: float) -> Program:
-    """Move the fingertips down from ``start`` to ``end``; return (lowest height a wire was seen at, closest reading)."""
     down = node.send(arm.move_linear((0.0, 0.0, -1.0), SWEEP_SPEED, start - end))
+    highest: float | None = None
     lowest: float | None = None
     closest: float | None = None
+    run: list[float] = []
     while True:
         reading = gripper.proximity()
         tip = float(np.asarray(arm.pose().p_world)[2]) - FINGERTIP_DEPTH
         if reading is not None:
             closest = reading if closest is None else min(closest, reading)
-            if reading <= max_distance:
-                lowest = tip if lowest is None else min(lowest, tip)
+            run = [*run, tip] if reading <= max_distance else []
+            if len(run) >= CONFIRM_READINGS:
+                highest = run[0] if highest is None else highest
+                lowest = tip
         if down.done:
-            return lowest, closest
+            return Sweep(start, end, highest, lowest, closest)
         yield None
+
+
+def _close_under(arm: Arm, gripper: Gripper, bundle: Bundle, tip: float) -> Program:
+    """Bring the open fingertips down to ``tip`` (not under the bundle's floor) and close them to the slide gap."""
+    yield arm.move_to(fingertip_pose(bundle.at, max(bundle.floor, tip)), SWEEP_SPEED)
+    yield gripper.move(SLIDE_GAP, 0.05, SQUEEZE)
+    return None
+
+
+def take_wires(node: SkillBehaviour, arm: Arm, gripper: Gripper, bundle: Bundle, *, proximity: bool, max_distance: float,
+               speed: float, approach_height: float) -> Program:
+    """Come down open around ``bundle`` and close to the slide gap with the fingertips under its lowest wire, found
+    with a ToF sweep (``proximity``) or from the cell data.
+
+    Returns the fingertips' height [m]; fails (fingers still open) when the sweep sees no wire.
+    """
+    if proximity:
+        sweep = yield from sweep_for_wires(node, arm, gripper, bundle, max_distance=max_distance, speed=speed,
+                                           approach_height=approach_height)
+        if sweep.lowest is None:
+            raise SkillFailure(f"no wire between the fingers: {sweep.nothing_seen(max_distance)}")
+        tip = max(bundle.floor, sweep.lowest - FINGER_CLEARANCE)
+    else:
+        yield gripper.move(OPEN_WIDTH, 0.05, SQUEEZE)
+        yield arm.move_to(fingertip_pose(bundle.at, bundle.top + SWEEP_ABOVE + approach_height), speed)
+        yield arm.move_to(fingertip_pose(bundle.at, bundle.top + SWEEP_ABOVE), speed)
+        tip = max(bundle.floor, bundle.bottom - GEOMETRIC_CLEARANCE)
+    yield from _close_under(arm, gripper, bundle, tip)
+    return tip

@@ -29,6 +29,7 @@ __all__ = [
     "Clock",
     "Arm",
     "FINGERTIP_DEPTH",
+    "TOF_HEIGHT",
     "Gripper",
     "Tool",
     "Camera",
@@ -133,6 +134,8 @@ class Arm(Protocol):
 FINGERTIP_DEPTH = 0.014
 """How far the routing gripper's fingertips reach past its tool frame (the pad centre, §3.3.2) [m]; skills that
 place the fingertips (grasping wires, pushing them into clips) use it, and the simulated gripper is built with it."""
+TOF_HEIGHT = 0.0014
+"""Height of the fingertip ToF sensor's ray above the fingertips [m] (it looks across the gap, §3.3.2)."""
 
 
 class Gripper(Protocol):

@@ -26,6 +26,10 @@ class SpecError(TactreeError):
         self.diagnostics = list(diagnostics)
         super().__init__("\n".join(d.format() for d in self.diagnostics))
 
+    def __reduce__(self) -> tuple[type[SpecError], tuple[list[Diagnostic]]]:
+        """Pickle with the diagnostics (a campaign's worker process sends the error back to the driver)."""
+        return (SpecError, (self.diagnostics,))
+
 
 class RegistryError(TactreeError):
     """A skill, condition or planner registration is malformed or clashes."""

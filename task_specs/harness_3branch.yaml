@@ -2,7 +2,8 @@
 # default cell, with recovery (lib/harness_ops.yaml). Per branch: place the
 # connector (PC; on a failed insertion, a search around the nominal pose),
 # route its wires through the clips in a line from its holder (R; on wires
-# that slipped out, take them again and route anew), push them home (PD),
+# that slipped out or a clip that does not hold them, route again from the
+# first clip the ToF finds empty), push them home (PD),
 # and tape them before the first clip while the gripper holds them (G, T).
 # Tactile thresholds per connector as in §3.4.1.
 tactree: 1

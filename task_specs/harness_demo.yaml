@@ -26,7 +26,7 @@ tree:
       wires: 3
       height: $lu11_grasp_z
       proximity: true
-      pre: [wire_present]
+      pre: [{condition: force_below, limit: 5N}]
       post: [grasped]
       timeout: 20s
     - use: route_branch

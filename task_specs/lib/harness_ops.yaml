@@ -29,12 +29,14 @@ subtrees:
         recovery: true
         timeout: 120s
 
-  # Route a branch's wires through its clips. R checks the clamp closed on
-  # wires at every clip; when they slipped out on the way (§3.4.2's "wire
-  # slip during routing") it fails there and the second R takes the wires
-  # again at the connector and routes them anew (the clips already done
-  # are passed through again). PD then pushes them home once more, so a
-  # wire that sits in a clip's neck instead of under its tab is pressed in.
+  # Route a branch's wires through its clips. At every clip R checks that
+  # the clamp closed on wires (§3.4.2's "wire slip during routing") and,
+  # with the fingertip ToF past the clip, that the clip holds them; it fails
+  # there. The re-route (`resume`, up to three tries) then looks past each
+  # clip in turn and routes again from the first that does not hold the
+  # wires, taking them at the last that does (or at the connector). PD then
+  # pushes them home once more, so a wire that sits in a clip's neck instead
+  # of under its tab is pressed in.
   route_branch:
     params: [pick_from, clips, sides]
     sequence:
@@ -52,7 +54,9 @@ subtrees:
             clips: ${clips}
             up_hole: true
             proximity: true
+            resume: true
             recovery: true
+            retry: 2
             timeout: 150s
       - skill: push_down
         name: Push ${pick_from} wires down

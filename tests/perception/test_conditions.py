@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 
 import tactree.perception
+from tactree.backend import FINGERTIP_DEPTH, TOF_HEIGHT, Pose
 from tactree.context import RunContext
 from tactree.perception.guard_state import perception_for
 from tactree.perception.tactile_indicator import indicator_norm, taxel_coordinates
@@ -93,9 +94,22 @@ def test_tactile_indicator_above_reads_zero_from_a_dead_sensor(cell, conditions)
 # -- wire_present ------------------------------------------------------------------
 
 
+def at_wires(backend: DryrunBackend) -> DryrunBackend:
+    """Put the left fingertips' ToF ray across the wires in clip3's channel (the dryrun sees them where the cell says)."""
+    x, y, z = backend.cell.clip_pose("clip3").p_world
+    command = backend.arms["left"].move_to(Pose((x + 0.02, y, z + FINGERTIP_DEPTH - TOF_HEIGHT)), 1.0)
+    while not command.done:
+        backend.step(PERIOD)
+    return backend
+
+
 def test_wire_present_with_the_nominal_reading(cell, conditions):
-    result = check(conditions, world(cell), "wire_present")
+    result = check(conditions, at_wires(world(cell)), "wire_present")
     assert result == GuardResult(True, DryrunBackend.NOMINAL_PROXIMITY, 0.010, "proximity 6.0 mm ≤ 10.0 mm")
+
+
+def test_wire_present_fails_with_no_wire_between_the_fingers(cell, conditions):
+    assert check(conditions, world(cell), "wire_present") == GuardResult(False, None, 0.010, "proximity: nothing in range")
 
 
 def test_wire_present_fails_when_nothing_is_in_range(cell, conditions):
@@ -106,7 +120,7 @@ def test_wire_present_fails_when_nothing_is_in_range(cell, conditions):
 def test_wire_present_fails_when_the_reading_is_too_far(cell, conditions):
     backend = world(cell, signals=[{"signal": "proximity", "device": "left", "value": 0.015}])
     assert check(conditions, backend, "wire_present") == GuardResult(False, 0.015, 0.010, "proximity 15.0 mm > 10.0 mm")
-    tighter = check(conditions, world(cell), "wire_present", max_distance=5)  # bare mm
+    tighter = check(conditions, at_wires(world(cell)), "wire_present", max_distance=5)  # bare mm
     assert tighter == GuardResult(False, 0.006, 0.005, "proximity 6.0 mm > 5.0 mm")
 
 

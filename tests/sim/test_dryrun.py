@@ -2,8 +2,9 @@
 
 Dryrun is a kinematic stand-in for exercising tree logic, not a physics
 simulation: a motion takes distance / speed (completing on the first step at
-or after that time, i.e. within one tick), sensors return nominal values, and
-faults are scripted through :class:`~tactree.sim.dryrun.DryrunFaults`.
+or after that time, i.e. within one tick), sensors return nominal values
+(the ToF sees the wires where the cell says they lie), and faults are
+scripted through :class:`~tactree.sim.dryrun.DryrunFaults`.
 """
 
 from __future__ import annotations
@@ -15,7 +16,7 @@ import pytest
 from pydantic import ValidationError
 
 import tactree
-from tactree.backend import CommandStatus, Pose
+from tactree.backend import FINGERTIP_DEPTH, TOF_HEIGHT, CommandStatus, Pose
 from tactree.perception.tactile_indicator import indicator_norm
 from tactree.sim.cell_description import DEFAULT_CELL, load_cell
 from tactree.sim.dryrun import DryrunBackend, DryrunFaults, DryrunGripper
@@ -41,6 +42,17 @@ def completion_time(backend: DryrunBackend, command, limit: float = 60.0) -> flo
         assert backend.clock.now() < limit, "command never completed"
         backend.step(DT)
     return backend.clock.now()
+
+
+def ray_at(backend: DryrunBackend, x: float, y: float, z: float) -> None:
+    """Move the left arm so the fingertip ToF's ray is at (x, y, z)."""
+    completion_time(backend, backend.arms["left"].move_to(Pose((x, y, z + FINGERTIP_DEPTH - TOF_HEIGHT)), 1.0))
+
+
+def at_clip3_wires(backend: DryrunBackend) -> None:
+    """The ToF's ray across the wires in clip3's channel, 2 cm past the clip."""
+    x, y, z = backend.cell.clip_pose("clip3").p_world
+    ray_at(backend, x + 0.02, y, z)
 
 
 # -- timing ----------------------------------------------------------------------
@@ -104,13 +116,32 @@ def test_gripper_move_takes_width_change_over_speed(cell):
     assert gripper.width() == pytest.approx(0.01)
 
 
-def test_gripper_closing_on_a_wire_stops_at_the_held_width(cell):
+def test_gripper_closing_on_something_stops_at_the_held_width(cell):
     backend = world(cell)
     gripper = backend.grippers["left"]
     done = completion_time(backend, gripper.move(0.0, 0.05, 20.0))
     assert gripper.width() == pytest.approx(DryrunGripper.HELD_WIDTH)
     duration = (0.04 - DryrunGripper.HELD_WIDTH) / 0.05
     assert duration - 1e-9 <= done < duration + DT + 1e-9
+
+
+def test_proximity_sees_the_wires_where_the_cell_says_they_lie(cell):
+    """In clip3's channel (two layers on its floor) and at LU11's exits past its holder; nowhere else."""
+    backend = world(cell)
+    gripper = backend.grippers["left"]
+    r = cell.wire.radius
+    x, y, z = cell.clip_pose("clip3").p_world
+    seen = {}
+    for dz in (-2.0 * r, -0.5 * r, 0.0, 2.0 * r, 3.5 * r):
+        ray_at(backend, x + 0.02, y, z + dz)
+        seen[round(dz / r, 1)] = gripper.proximity()
+    assert seen == {-2.0: None, -0.5: DryrunBackend.NOMINAL_PROXIMITY, 0.0: DryrunBackend.NOMINAL_PROXIMITY,
+                    2.0: DryrunBackend.NOMINAL_PROXIMITY, 3.5: None}
+    holder = cell.holders["holder_LU11"].pose.xyz
+    ray_at(backend, holder[0] + 0.025, holder[1], holder[2])
+    assert gripper.proximity() == DryrunBackend.NOMINAL_PROXIMITY
+    ray_at(backend, holder[0] + 0.025, holder[1] + 0.05, holder[2])
+    assert gripper.proximity() is None
 
 
 def test_tool_cycle_takes_the_cycle_time(cell):
@@ -196,6 +227,8 @@ def test_device_stop_cancels_its_own_command_only(cell):
 
 def test_nominal_sensors(cell):
     backend = world(cell)
+    assert backend.grippers["left"].proximity() is None  # up at home, no wire between the fingers
+    at_clip3_wires(backend)
     assert backend.grippers["left"].proximity() == DryrunBackend.NOMINAL_PROXIMITY
     assert backend.arms["left"].wrench().force_norm == 0.0
     assert backend.grippers["left"].tactile().shape == (6, 2)
@@ -230,19 +263,24 @@ def test_a_failed_command_does_not_move_the_device(cell):
 
 
 def test_proximity_signal_applies_between_start_and_end(cell):
-    backend = world(cell, signals=[{"signal": "proximity", "device": "left", "value": None, "start": 0.1, "end": 0.2}])
+    backend = world(cell, signals=[{"signal": "proximity", "device": "left", "value": None, "start": 1.1, "end": 1.2}])
+    at_clip3_wires(backend)
+    assert backend.clock.now() < 1.0
+    while backend.clock.now() < 1.0 - 1e-9:
+        backend.step(DT)
     gripper = backend.grippers["left"]
     seen = []
     for _ in range(15):
         seen.append((round(backend.clock.now(), 6), gripper.proximity()))
         backend.step(DT)
-    assert all(value == DryrunBackend.NOMINAL_PROXIMITY for t, value in seen if t < 0.1 - 1e-9 or t >= 0.2 + 1e-9)
-    assert all(value is None for t, value in seen if 0.1 + 1e-9 < t < 0.2 - 1e-9)
+    assert all(value == DryrunBackend.NOMINAL_PROXIMITY for t, value in seen if t < 1.1 - 1e-9 or t >= 1.2 + 1e-9)
+    assert all(value is None for t, value in seen if 1.1 + 1e-9 < t < 1.2 - 1e-9)
     assert any(value is None for _, value in seen)
 
 
 def test_signals_apply_to_the_named_device_only(cell):
     backend = world(cell, signals=[{"signal": "proximity", "device": "right", "value": None}])
+    at_clip3_wires(backend)
     assert backend.grippers["left"].proximity() == DryrunBackend.NOMINAL_PROXIMITY
 
 

@@ -14,7 +14,11 @@ import numpy as np
 import pytest
 
 import tactree
-from tactree.skills.route import taut_arc
+from tactree.backend import TOF_HEIGHT
+from tactree.sim.cell_description import DEFAULT_CELL, load_cell
+from tactree.skills.route import CHECK_BEFORE, RETAINED_BAND, check_bundle, retention_failure, taut_arc
+from tactree.skills.wire_grasp import Sweep
+from tactree.trees.diagnostics import Diagnostics
 
 PLACE_AND_ROUTE = """\
 tactree: 1
@@ -65,6 +69,52 @@ def test_taut_arc_keeps_the_wire_length_and_ends_on_the_line_through_the_target(
     aim = target - anchor
     assert np.linalg.norm(np.cross(last, aim)) == pytest.approx(0.0, abs=1e-12)  # anchor, target and the end in line
     assert [p[2] for p in points] == sorted((p[2] for p in points), reverse=True)  # coming down all the way
+
+
+def _sweep_seeing(low_centre: float, high_centre: float, radius: float) -> Sweep:
+    """The sweep that saw wire centres from ``low_centre`` to ``high_centre``: the ray, TOF_HEIGHT over the tips, meets
+    the top wire's top first and the bottom wire's bottom last."""
+    return Sweep(0.05, 0.0, high_centre + radius - TOF_HEIGHT, low_centre - radius - TOF_HEIGHT, 0.004)
+
+
+@pytest.mark.parametrize(("low", "high", "held"), [  # wire centres seen, mm over the channel's floor wire
+    (0.0, 0.0, True),                              # one layer on the channel's floor
+    (0.0, 2.4, True),                              # two layers (the wire is 2.4 mm thick)
+    (-2.5, 2.4, True),                             # a held wire sagging a little past the clip
+    (-5.0, 0.0, False),                            # a wire that missed the clip, on its way to the board
+    (0.0, 9.0, False),                             # a wire riding over the clip's top
+])
+def test_retention_failure_compares_the_heights_seen_with_the_line_into_the_channel(low: float, high: float, held: bool) -> None:
+    cell = load_cell(DEFAULT_CELL, Diagnostics())
+    r = cell.wire.radius
+    floor = cell.clip_pose("clip3").p_world[2] + 0.0004  # the line from a higher anchor, CHECK_BEFORE before the clip
+    sweep = _sweep_seeing(floor + low * 1e-3, floor + high * 1e-3, r)
+    reason = retention_failure(cell, "clip3", sweep, 0.02, floor)
+    if held:
+        assert reason is None
+    else:
+        assert reason is not None and reason.startswith("wires not retained by clip3: proximity saw wire centres at ")
+        assert f"(± {RETAINED_BAND * 1e3:.0f} mm)" in reason
+
+
+def test_retention_failure_when_nothing_is_seen_before_the_clip() -> None:
+    cell = load_cell(DEFAULT_CELL, Diagnostics())
+    reason = retention_failure(cell, "clip3", Sweep(0.05, 0.004, None, None, 0.0231), 0.02, 0.02)
+    assert reason == "wires not retained by clip3: no wire 13 mm before it: proximity nearest 23.1 mm > 20.0 mm sweeping 50…4 mm"
+    glimpse = retention_failure(cell, "clip3", Sweep(0.05, 0.004, None, None, 0.0191), 0.02, 0.02)
+    assert glimpse == ("wires not retained by clip3: no wire 13 mm before it: proximity under 20.0 mm on fewer than 3 readings "
+                       "in a row (nearest 19.1 mm) sweeping 50…4 mm")
+
+
+def test_check_bundle_lies_on_the_line_from_the_anchor_into_the_channel() -> None:
+    cell = load_cell(DEFAULT_CELL, Diagnostics())
+    seat = np.asarray(cell.clip_pose("clip3").p_world)
+    anchor = seat + np.array([-0.08, 0.0, 0.008])  # the clip before, 8 cm back and 8 mm higher
+    bundle = check_bundle(cell, "clip3", anchor)
+    assert bundle.at.p_world[0] == pytest.approx(seat[0] - CHECK_BEFORE)
+    assert bundle.at.p_world[1] == pytest.approx(seat[1])
+    assert bundle.bottom == pytest.approx(seat[2] + 0.008 * CHECK_BEFORE / 0.08)
+    assert bundle.top == pytest.approx(bundle.bottom + 2 * cell.wire.radius)
 
 
 def test_route_pushes_the_wires_into_the_first_clip(tmp_path: Path) -> None:

@@ -24,6 +24,7 @@ import tactree
 import tactree.skills
 from tactree.backends import create_backend
 from tactree.registry import Registry
+from tactree.skills.wire_grasp import OPEN_WIDTH
 from tactree.trees.runner import RunResult, run_tree
 
 Status = py_trees.common.Status
@@ -185,17 +186,17 @@ def test_grasp_wires_with_proximity_fails_when_no_wire_is_seen(write_spec):
         faults="faults: {signals: [{signal: proximity, device: left, value: null}]}",
     )
     assert result.status == "FAILURE"
-    assert root.feedback_message.startswith("no wire between the fingers: proximity nothing in range > 11.0 mm sweeping ")
-    assert backend.grippers["left"].width() == pytest.approx(0.016)  # open for the sweep, it never closed
+    assert root.feedback_message.startswith("no wire between the fingers: proximity nothing in range sweeping ")
+    assert backend.grippers["left"].width() == pytest.approx(OPEN_WIDTH)  # open for the sweep, it never closed
 
 
 def test_grasp_wires_with_proximity_fails_when_the_wire_is_too_far(write_spec):
     result, root, _ = run_skill(
         write_spec, "grasp_wires", params(pick_from="LU11", wires="3", proximity="true"),
-        faults="faults: {signals: [{signal: proximity, device: left, value: 0.015}]}",
+        faults="faults: {signals: [{signal: proximity, device: left, value: 0.023}]}",
     )
     assert result.status == "FAILURE"
-    assert root.feedback_message.startswith("no wire between the fingers: proximity nearest 15.0 mm > 11.0 mm sweeping ")
+    assert root.feedback_message.startswith("no wire between the fingers: proximity nearest 23.0 mm > 20.0 mm sweeping ")
 
 
 def test_grasp_wires_without_proximity_ignores_the_sensor(write_spec):

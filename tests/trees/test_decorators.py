@@ -372,7 +372,8 @@ def test_failing_pre_guard_prevents_the_child_from_starting(write_spec):
 
 
 def test_passing_pre_guard_lets_the_child_start(write_spec):
-    t = build(write_spec, GUARDED_MOVE.format(faults="", guards="pre: [wire_present]"))
+    t = build(write_spec, GUARDED_MOVE.format(faults="faults: {signals: [{signal: proximity, device: left, value: 0.006}]}",
+                                              guards="pre: [wire_present]"))
     t.tick()
     assert t.node("guards Reach").status == Status.RUNNING
     assert t.node("Reach").status == Status.RUNNING
@@ -381,7 +382,8 @@ def test_passing_pre_guard_lets_the_child_start(write_spec):
 
 def test_failing_hold_guard_halts_the_running_child_and_names_guard_and_value(write_spec):
     t = build(write_spec, GUARDED_MOVE.format(
-        faults="faults: {signals: [{signal: proximity, device: left, value: 0.015, start: 0.5}]}",
+        faults="faults: {signals: [{signal: proximity, device: left, value: 0.006, end: 0.5}, "
+               "{signal: proximity, device: left, value: 0.015, start: 0.5}]}",
         guards="hold: [wire_present]",
     ))
     guards = t.node("guards Reach")
@@ -442,7 +444,7 @@ WATCH_AND_MOVE = """
         tactree: 1
         name: watch-and-move
         faults:
-          signals: [{{signal: proximity, device: left, value: null, start: 0.5}}]
+          signals: [{{signal: proximity, device: left, value: 0.006, end: 0.5}}, {{signal: proximity, device: left, value: null, start: 0.5}}]
         tree:
           name: Watch and move
           memory: {memory}

@@ -18,7 +18,7 @@ def test_text_render_shows_every_node_and_its_details() -> None:
     assert "⟦use place_with_recovery⟧" in text and "⟦use route_branch⟧" in text
     assert "recovery · timeout 120 s" in text
     assert "hold: force_below(arm=left, limit=28.0, debounce=0.1)" in text  # the default guard of route and push_down
-    assert "pre: wire_present" in text and "post: grasped" in text
+    assert "pre: force_below(limit=5N)" in text and "post: grasped" in text
     assert "out → $lu11_grasp_z" in text
     assert "parallel policy=all" in text
 

@@ -215,7 +215,7 @@ def test_failure_leaves_no_command_running(write_spec):
         tactree: 1
         name: fails-mid-motion
         faults:
-          signals: [{signal: proximity, device: left, value: null, start: 0.5}]
+          signals: [{signal: proximity, device: left, value: 0.006, end: 0.5}, {signal: proximity, device: left, value: null, start: 0.5}]
         tree:
           policy: all
           parallel:

@@ -342,7 +342,7 @@ def test_clicking_a_node_shows_its_params_guards_and_last_failure(driver, server
     params = driver.find_element(By.ID, "details-params").text
     for key, value in demo.nodes[5]["params"].items():
         assert key in params and str(value).lower() in params.lower()
-    for name in ("pre:wire_present", "post:grasped"):
+    for name in ("pre:force_below", "post:grasped"):
         row = driver.find_element(By.CSS_SELECTOR, f'#details-guards [data-guard="{name}"]')
         latest = [g for f in demo.frames[: k + 1] for g in f["guards"] if g[0] == 5 and g[1] == name][-1]
         assert latest[5] in row.text and "✓ ok" in row.text
