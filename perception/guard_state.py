@@ -15,8 +15,9 @@ reported once it has lasted d seconds of run time — at the first evaluation at
 the one that first saw it — so a spike shorter than d is ignored. The first evaluation reports
 what it sees. A guard's memory is keyed by its params (the same guard written twice shares
 one, and gives one answer), and lapses when the guard goes unevaluated for longer than
-``LAPSE_TICKS`` ticks (the tick being the shortest interval seen between guard evaluations):
-a node that stops and later starts again judges afresh.
+``LAPSE_TICKS`` ticks (the tick being the shortest interval seen between guard evaluations) or
+is forgotten (:meth:`Perception.forget`, when its node starts again): a node that stops and
+later starts again — a retry, on the very next tick — judges afresh.
 """
 
 from __future__ import annotations
@@ -125,6 +126,10 @@ class Perception:
             result = Crossing(beyond, latched, state, 0.0 if since is None else now - since)
         self._memories[key] = _Memory(now, since, result)
         return result
+
+    def forget(self, key: Hashable) -> None:
+        """Drop guard ``key``'s memory, so its next evaluation judges afresh (its node starts again)."""
+        self._memories.pop(key, None)
 
     def _see(self, now: float) -> None:
         """Learn the tick: the shortest interval between the stamps of guard evaluations."""

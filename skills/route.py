@@ -19,7 +19,7 @@ before it (the *anchor*), the gripper:
    mean the wires slipped out on the way (the thesis's "wire slip during
    routing", §3.4.2), and the skill fails there, naming the clip;
 5. lets go, and pushes the wires through the clip's neck with the closed
-   fingertips ``push_offset`` past the clip (or before it, ``push_side``), as PD does
+   fingertips ``push_offset`` before the clip (or past it, ``push_side``), as PD does
    (:mod:`tactree.skills.clip_push`);
 6. checks the clip holds them, with the ToF: a sweep ``CHECK_BEFORE``
    before the clip must see them on the line from the anchor into its
@@ -107,7 +107,7 @@ class RouteParams(MotionParams):
     entry_depth: Annotated[Length, Field(ge=0, le=0.02, description="how far under the channel's centre the circular entry aims the wires (up_hole)")] = 0.004
     clamp_force: Annotated[Force, Field(gt=0, le=40, description="squeeze while the wires are pulled into the clip")] = 10.0
     push_offset: Annotated[Length, Field(ge=MIN_PUSH_OFFSET, le=0.05, description="how far from the clip the fingertips push the wires in")] = 0.018
-    push_side: Literal[-1, 1] = Field(1, description="push before (−1, toward the anchor) or past (+1) each clip, as PD's `side`")
+    push_side: Literal[-1, 1] = Field(-1, description="push before (−1, toward the anchor) or past (+1) each clip, as PD's `side`")
     push_depth: Annotated[Length, Field(ge=-0.01, le=0.01, description="how far under the channel's centre the fingertips push")] = 0.005
     push_speed: Annotated[Velocity, Field(gt=0, le=0.1, description="pushing speed")] = 0.01
     resume: bool = Field(False, description="first look past each clip in turn with the ToF and route from the first that "

@@ -25,7 +25,8 @@ Behaviour = py_trees.behaviour.Behaviour
 class Guarded(py_trees.decorators.Decorator):
     """Checks ``pre`` once when the child starts, ``hold`` on every tick before the
     child is ticked (a failing one halts the child), and ``post`` once the child
-    succeeds. The first failing guard fails the node with its name and value.
+    succeeds; each start judges its guards afresh (a retry does not inherit the
+    debounced verdict that failed the attempt before). The first failing guard fails the node with its name and value.
     ``last`` holds every guard evaluation of the latest tick (for blame and the run log);
     ``evaluations`` counts the evaluating calls, so an observer can tell a new one from an old.
     """
@@ -53,6 +54,8 @@ class Guarded(py_trees.decorators.Decorator):
         self.last = []
         if self.status != Status.RUNNING:
             self.initialise()
+            for guard in (*self.pre, *self.hold, *self.post):
+                guard.forget(self.ctx, self._read)
             self._failed = self._first_failure(self.pre, "pre")
         if self._failed is None and self.hold:
             self._failed = self._first_failure(self.hold, "hold")

@@ -22,7 +22,18 @@ class Guard:
 
     def check(self, ctx: RunContext, read: Reader) -> GuardResult:
         try:
-            params = self.binding.instance if self.binding.instance is not None else self.binding.resolve(read)
-            return self.info.evaluate(params, ctx)
+            return self.info.evaluate(self._params(read), ctx)
         except Exception as exc:  # a sensor error or a bad blackboard value fails the guard
             return GuardResult(False, message=failure_reason(exc))
+
+    def forget(self, ctx: RunContext, read: Reader) -> None:
+        """Drop what perception remembers of this guard (its debounce and hysteresis state), so it judges afresh:
+        a node that starts again, a retry right after a failure, must not inherit the verdict that failed it."""
+        try:
+            params = self._params(read)
+        except Exception:  # a bad blackboard value: nothing was remembered under it, and check() will report it
+            return
+        ctx.perception.forget(params)
+
+    def _params(self, read: Reader) -> object:
+        return self.binding.instance if self.binding.instance is not None else self.binding.resolve(read)

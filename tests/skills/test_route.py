@@ -19,6 +19,7 @@ from tactree.sim.cell_description import DEFAULT_CELL, load_cell
 from tactree.skills.route import CHECK_BEFORE, RETAINED_BAND, check_bundle, retention_failure, taut_arc
 from tactree.skills.wire_grasp import Sweep
 from tactree.trees.diagnostics import Diagnostics
+from tactree.trees.runner import run_tree
 
 PLACE_AND_ROUTE = """\
 tactree: 1
@@ -34,6 +35,11 @@ tree:
       pick_from: LU11
       clips: [clip2]
       up_hole: true
+    - skill: route
+      name: Resume LU11
+      pick_from: LU11
+      clips: [clip2]
+      resume: true
 """
 
 ROUTE_ONLY = """\
@@ -48,14 +54,19 @@ tree:
 
 
 def _run(tmp_path: Path, text: str):
+    """Run ``text`` on the nominal sim (seed 1); the result, the world and the compiled tree."""
     from tactree.sim.backend import SimBackend
 
     path = tmp_path / "spec.yaml"
     path.write_text(textwrap.dedent(text), encoding="utf-8")
     spec = tactree.load(path)
     world = SimBackend(spec.cell, seed=1)
-    result = tactree.run(spec, backend=world, seed=1)
-    return result, world
+    root = tactree.compile(spec, world)
+    try:
+        result = run_tree(root, world, seed=1)
+    finally:
+        world.close()
+    return result, world, root
 
 
 def test_taut_arc_keeps_the_wire_length_and_ends_on_the_line_through_the_target() -> None:
@@ -117,18 +128,22 @@ def test_check_bundle_lies_on_the_line_from_the_anchor_into_the_channel() -> Non
     assert bundle.top == pytest.approx(bundle.bottom + 2 * cell.wire.radius)
 
 
-def test_route_pushes_the_wires_into_the_first_clip(tmp_path: Path) -> None:
-    result, world = _run(tmp_path, PLACE_AND_ROUTE)
+def test_route_pushes_the_wires_into_the_first_clip_and_a_resumed_route_sees_them_there(tmp_path: Path) -> None:
+    """R succeeds only once its ToF check found the wires on the line into clip2; a second R with ``resume`` makes
+    that check again and has nothing left to route."""
+    result, world, root = _run(tmp_path, PLACE_AND_ROUTE)
     assert result.status == "SUCCESS", result.failure
     assert world.truth.connector_locked("LU11")
     assert len(world.truth.wires_in_clip("clip2")) >= 2, world.truth.wires_in_clip("clip2")
+    (resumed,) = [n for n in root.iterate() if n.name == "Resume LU11"]
+    assert resumed.feedback_message == "LU11's wires already in clip2"
     assert result.commands_left_after_halt == 0
 
 
 def test_route_without_wires_at_the_anchor_fails_with_what_its_sensors_saw(tmp_path: Path) -> None:
     """The branch still hangs in the warehouse: the sweep past the empty holder finds no wire, or the fingers clamp on
     nothing past the clip; either way R fails at its node and says which."""
-    result, world = _run(tmp_path, ROUTE_ONLY)
+    result, world, _ = _run(tmp_path, ROUTE_ONLY)
     assert result.status == "FAILURE"
     assert result.failure is not None and result.failure.node == "Route LU11"
     assert result.failure.reason.startswith(("no wire between the fingers: proximity", "no wire in the fingers at clip2: clamp closed")), \

@@ -522,3 +522,30 @@ def test_selector_does_not_tick_the_fallback_when_the_first_child_succeeds(write
     assert history[-1]["Open"] == Status.SUCCESS
     assert all(row["Settle"] == Status.INVALID for row in history)
     assert t.root.status == Status.SUCCESS
+
+
+RETRY_DEBOUNCED = """
+        tactree: 1
+        name: retry-debounced
+        faults:
+          signals: [{signal: force, device: left, value: 35.0, start: 0.03, end: 0.15}]
+        tree:
+          skill: move_to
+          name: Reach
+          arm: left
+          xyz: [-0.3, 0.0, 0.25]
+          speed: 0.1
+          hold: [{condition: force_below, limit: 28N, debounce: 0.1s}]
+          retry: 1
+"""
+
+
+def test_a_retry_judges_its_debounced_guard_afresh(write_spec):
+    """The wrist reads 35 N from 0.04 s to 0.14 s: the first attempt fails once that has lasted the 0.1 s debounce;
+    the retry starts on the next tick, with the force gone. Inheriting the failed verdict (pending a pass for 0.1 s),
+    it would fail on its first tick."""
+    t = build(write_spec, RETRY_DEBOUNCED)
+    history = t.run("guards Reach")
+    failed = [row["t"] for row in history if row["guards Reach"] == Status.FAILURE]
+    assert failed == [pytest.approx(0.14)]  # the first attempt, after 0.1 s over the limit
+    assert history[-1]["guards Reach"] == Status.SUCCESS
