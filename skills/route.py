@@ -110,7 +110,7 @@ class RouteParams(MotionParams):
     push_side: Literal[-1, 1] = Field(-1, description="push before (−1, toward the anchor) or past (+1) each clip, as PD's `side`")
     push_depth: Annotated[Length, Field(ge=-0.01, le=0.01, description="how far under the channel's centre the fingertips push")] = 0.005
     push_speed: Annotated[Velocity, Field(gt=0, le=0.1, description="pushing speed")] = 0.01
-    resume: bool = Field(False, description="first look past each clip in turn with the ToF and route from the first that "
+    resume: bool = Field(False, description="first check each clip in turn with the ToF and route from the first that "
                                             "does not hold the wires (a recovery after a failed R; needs proximity)")
     arm: ArmName = "left"
 

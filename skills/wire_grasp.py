@@ -54,8 +54,8 @@ SWEEP_SPEED = 0.02
 """Speed of the sweep [m/s]; at 50 Hz a reading every 0.4 mm, a third of a wire's radius."""
 CONFIRM_READINGS = 3
 """Consecutive readings under ``max_distance`` that make a wire [-]: a 2.4 mm wire gives about six at SWEEP_SPEED,
-while the ToF's noise (≈ 1 mm σ against a 2 mm margin to the far finger's hook) makes single short readings
-about one in forty, so a single reading would mark a wire in nearly every sweep. A dropout neither confirms nor
+while the ToF's noise (≈ 1 mm σ) makes single readings short of the empty reading by the margin common (1 in 40
+with the 2 mm margin of a 16 mm opening), so a single reading would mark a wire in nearly every sweep. A dropout neither confirms nor
 breaks a run."""
 CLIP_EXIT = 0.02
 """Where the wires are taken again after a clip: this far past its centre along its channel [m] (nearer, lifting
@@ -156,11 +156,8 @@ def sweep_for_wires(node: SkillBehaviour, arm: Arm, gripper: Gripper, bundle: Bu
                     approach_height: float) -> Program:
     """Come down open over ``bundle`` and sweep the fingertips down through it with the ToF; returns the
     :class:`Sweep`. A wire is confirmed by CONFIRM_READINGS consecutive readings under ``max_distance``."""
-    start = bundle.top + SWEEP_ABOVE
+    start = yield from _come_down_open(arm, gripper, bundle, speed, approach_height)
     end = max(bundle.floor, bundle.bottom - SWEEP_BELOW)
-    yield gripper.move(OPEN_WIDTH, 0.05, SQUEEZE)
-    yield arm.move_to(fingertip_pose(bundle.at, start + approach_height), speed)
-    yield arm.move_to(fingertip_pose(bundle.at, start), speed)
     down = node.send(arm.move_linear((0.0, 0.0, -1.0), SWEEP_SPEED, start - end))
     highest: float | None = None
     lowest: float | None = None
@@ -180,11 +177,13 @@ def sweep_for_wires(node: SkillBehaviour, arm: Arm, gripper: Gripper, bundle: Bu
         yield None
 
 
-def _close_under(arm: Arm, gripper: Gripper, bundle: Bundle, tip: float) -> Program:
-    """Bring the open fingertips down to ``tip`` (not under the bundle's floor) and close them to the slide gap."""
-    yield arm.move_to(fingertip_pose(bundle.at, max(bundle.floor, tip)), SWEEP_SPEED)
-    yield gripper.move(SLIDE_GAP, 0.05, SQUEEZE)
-    return None
+def _come_down_open(arm: Arm, gripper: Gripper, bundle: Bundle, speed: float, approach_height: float) -> Program:
+    """Open the fingers and bring the fingertips down over ``bundle`` to SWEEP_ABOVE its top wire; returns that height."""
+    start = bundle.top + SWEEP_ABOVE
+    yield gripper.move(OPEN_WIDTH, 0.05, SQUEEZE)
+    yield arm.move_to(fingertip_pose(bundle.at, start + approach_height), speed)
+    yield arm.move_to(fingertip_pose(bundle.at, start), speed)
+    return start
 
 
 def take_wires(node: SkillBehaviour, arm: Arm, gripper: Gripper, bundle: Bundle, *, proximity: bool, max_distance: float,
@@ -201,9 +200,8 @@ def take_wires(node: SkillBehaviour, arm: Arm, gripper: Gripper, bundle: Bundle,
             raise SkillFailure(f"no wire between the fingers: {sweep.nothing_seen(max_distance)}")
         tip = max(bundle.floor, sweep.lowest - FINGER_CLEARANCE)
     else:
-        yield gripper.move(OPEN_WIDTH, 0.05, SQUEEZE)
-        yield arm.move_to(fingertip_pose(bundle.at, bundle.top + SWEEP_ABOVE + approach_height), speed)
-        yield arm.move_to(fingertip_pose(bundle.at, bundle.top + SWEEP_ABOVE), speed)
+        yield from _come_down_open(arm, gripper, bundle, speed, approach_height)
         tip = max(bundle.floor, bundle.bottom - GEOMETRIC_CLEARANCE)
-    yield from _close_under(arm, gripper, bundle, tip)
+    yield arm.move_to(fingertip_pose(bundle.at, tip), SWEEP_SPEED)
+    yield gripper.move(SLIDE_GAP, 0.05, SQUEEZE)
     return tip
