@@ -2,7 +2,8 @@
 into its mouth on a circle about the anchor and pushed through its neck (§3.3.7, Figs. 3.9–3.10).
 
 The ground truth (which wires the clip's compartment retains) checks what the skill claims; the failures are the
-ones its sensors see: no wire for the fingertip ToF, or fingers that clamp on nothing.
+ones its sensors see: no wire for the fingertip ToF, fingers that clamp on nothing, or a clip the ToF check finds
+without the wires.
 """
 
 from __future__ import annotations
@@ -91,7 +92,7 @@ def _sweep_seeing(low_centre: float, high_centre: float, radius: float) -> Sweep
 @pytest.mark.parametrize(("low", "high", "held"), [  # wire centres seen, mm over the channel's floor wire
     (0.0, 0.0, True),                              # one layer on the channel's floor
     (0.0, 2.4, True),                              # two layers (the wire is 2.4 mm thick)
-    (-2.5, 2.4, True),                             # a held wire sagging a little past the clip
+    (-2.5, 2.4, True),                             # a held wire sagging a little on the anchor side
     (-5.0, 0.0, False),                            # a wire that missed the clip, on its way to the board
     (0.0, 9.0, False),                             # a wire riding over the clip's top
 ])
