@@ -31,8 +31,8 @@ subtrees:
 
   # Route a branch's wires through its clips. At every clip R checks that
   # the clamp closed on wires (§3.4.2's "wire slip during routing") and,
-  # with the fingertip ToF past the clip, that the clip holds them; it fails
-  # there. The re-route (`resume`, up to three tries) then looks past each
+  # with the fingertip ToF just before the clip, that the clip holds them; it
+  # fails there. The re-route (`resume`, up to three tries) then checks each
   # clip in turn and routes again from the first that does not hold the
   # wires, taking them at the last that does (or at the connector). PD then
   # pushes them home once more, so a wire that sits in a clip's neck instead
