@@ -48,6 +48,11 @@ HOOK_RAMP = np.radians(25.0)
 spring, which must not tilt a squeezed housing, is not what holds the wires), a part pushing on its side pushes it in."""
 HOOK_HALF_LENGTH = 0.006
 """Half length of the hook along the wires [m]: the whole width of the finger."""
+COUPLING_SOLIMP = (0.99, 0.999, 0.0005, 0.5, 2.0)
+"""Impedance of the joint coupling between the fingers: near-rigid, as a linkage is. With MuJoCo's default
+(0.9, 0.95, 1 mm) a 20 N squeeze let the passive finger lag the driven one by 1.9 mm, so every part sat 0.9 mm off
+the tool centre toward the sensorized finger; that bias used up most of a holder's lateral tolerance (with it,
+MO6 latched at 8 of 11 warehouse offsets of ±2 mm / ±3°, without it at 11 of 11). Now the lag is 0.2 mm."""
 FINGER_KP = 10000.0
 """Finger servo stiffness [N/m]: 4 mm of squeeze error reaches twice the usual 20 N force limit (it drives both fingers)."""
 
@@ -111,9 +116,9 @@ def add_gripper(spec: mujoco.MjSpec, flange: mujoco.MjsBody, prefix: str, fricti
             site = finger.add_site(name=f"{prefix}/tof", pos=[0, 0.0003, _FINGER_LENGTH - TOF_HEIGHT], quat=[np.cos(-np.pi / 4), 0, 0, np.sin(-np.pi / 4)])
             tof_site = site.name
     # One force-limited servo drives finger a; finger b follows through a joint coupling, as a parallel
-    # gripper's linkage does, so a grasp centres the part between the fingers.
+    # gripper's linkage does, so a grasp centres the part between the fingers (COUPLING_SOLIMP).
     spec.add_equality(name=f"{prefix}/finger_coupling", type=mujoco.mjtEq.mjEQ_JOINT, name1=joints[1], name2=joints[0],
-                      objtype=mujoco.mjtObj.mjOBJ_JOINT, data=[0, 1] + [0] * 10, solref=[0.004, 1.0])
+                      objtype=mujoco.mjtObj.mjOBJ_JOINT, data=[0, 1] + [0] * 10, solref=[0.004, 1.0], solimp=list(COUPLING_SOLIMP))
     act = spec.add_actuator(name=f"{prefix}/fingers", target=joints[0], trntype=mujoco.mjtTrn.mjTRN_JOINT)
     act.set_to_position(kp=FINGER_KP, kv=40.0)
     act.forcerange = [-40.0, 40.0]

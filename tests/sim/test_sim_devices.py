@@ -102,3 +102,23 @@ def test_a_diverged_simulation_fails_every_command_and_keeps_its_clock(make_back
     assert move.status is CommandStatus.FAILED and "diverged" in move.reason
     assert b.clock.now() > before
     assert arm.move_to(arm.pose(), 0.1).status is CommandStatus.FAILED  # nothing new runs in a reset world
+
+
+def test_a_grasp_centres_the_part_between_the_fingers(make_backend) -> None:
+    """The fingers are coupled like a parallel gripper's linkage: squeezed at 20 N on the MO6 housing in the
+    warehouse, the part ends on the tool centre across the fingers (a soft coupling let the passive finger lag and
+    left every part 0.9 mm toward the sensorized finger, eating a holder's lateral tolerance)."""
+    b = make_backend()
+    arm, gripper = b.arms["left"], b.grippers["left"]
+    conn = b.cell.connector("MO6")
+    grasp = b.cell.branches["MO6"].warehouse.pose().offset((0.0, 0.0, conn.grasp_height))
+    assert run_until_done(b, gripper.move(conn.width + 0.02, 0.05, 20.0)).status is CommandStatus.SUCCEEDED
+    for target in (grasp.offset((0.0, 0.0, 0.08)), grasp):
+        assert run_until_done(b, arm.move_to(target, 0.2), timeout=15).status is CommandStatus.SUCCEEDED
+    run_until_done(b, gripper.move(0.0, 0.05, 20.0))
+    b.step(0.3)
+    pos, _ = b.truth.connector_pose("MO6")
+    tcp = arm.pose()
+    across = float(tcp.rotation()[:, 1] @ (pos - np.asarray(tcp.p_world)))  # tool y: the closing direction
+    assert abs(across) < 3e-4, f"the housing sits {across * 1e3:.2f} mm off the tool centre across the fingers"
+    assert abs(gripper.width() - conn.width) < 1.5e-3  # it is squeezed, not missed

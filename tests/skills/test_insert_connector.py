@@ -90,10 +90,10 @@ def test_the_search_never_claims_a_lock_that_is_not_there(tmp_path: Path) -> Non
 
 
 def test_a_compliant_push_lets_the_chamfer_guide_the_housing_in(tmp_path: Path) -> None:
-    """Holder 2 mm toward −x (away from the side the wires leave by): pushed by a stiff arm the housing wedges short
-    of its seat; with the arm giving 0.5 mm per newton of side force it slides along the chamfer and latches."""
-    stiff, stiff_locked = _run(tmp_path, PLACE, (-2.0, 0.0))
-    compliant, compliant_locked = _run(tmp_path, PLACE + "  compliance: 0.5\n", (-2.0, 0.0))
+    """Holder 1 mm toward +x (the side the wires leave by): pushed by a stiff arm the housing wedges short of its
+    seat; with the arm giving 0.5 mm per newton of side force it slides along the chamfer and latches."""
+    stiff, stiff_locked = _run(tmp_path, PLACE, (1.0, 0.0))
+    compliant, compliant_locked = _run(tmp_path, PLACE + "  compliance: 0.5\n", (1.0, 0.0))
     assert (stiff.status, stiff_locked) == ("FAILURE", False)
     assert (compliant.status, compliant_locked) == ("SUCCESS", True), compliant.failure
 
