@@ -51,8 +51,8 @@ HOOK_HALF_LENGTH = 0.006
 COUPLING_SOLIMP = (0.99, 0.999, 0.0005, 0.5, 2.0)
 """Impedance of the joint coupling between the fingers: near-rigid, as a linkage is. With MuJoCo's default
 (0.9, 0.95, 1 mm) a 20 N squeeze let the passive finger lag the driven one by 1.9 mm, so every part sat 0.9 mm off
-the tool centre toward the sensorized finger; that bias used up most of a holder's lateral tolerance (with it,
-MO6 latched at 8 of 11 warehouse offsets of ±2 mm / ±3°, without it at 11 of 11). Now the lag is 0.2 mm."""
+the tool centre toward the sensorized finger, a bias that used up most of a holder's 0.4 mm clearance and 1 mm
+lead-in. Now the lag is 0.2 mm (``test_a_grasp_centres_the_part_between_the_fingers``)."""
 FINGER_KP = 10000.0
 """Finger servo stiffness [N/m]: 4 mm of squeeze error reaches twice the usual 20 N force limit (it drives both fingers)."""
 
