@@ -172,6 +172,11 @@ class Cell(_Strict):
     def clip_pose(self, clip: str) -> Pose:
         return self.clips[clip].pose.pose()
 
+    def past_connector(self, branch: str, along: float = 0.0, height: float = 0.0) -> Pose:
+        """The point ``along`` past ``branch``'s locked connector's back face, the way its wires leave it (world +x), and
+        ``height`` over the connector's centre."""
+        return self.holder_for(branch).pose.pose().offset((self.connector(branch).depth / 2 + along, 0.0, height))
+
 
 def load_cell(path: Path, diags: Diagnostics, shown_as: str | None = None) -> Cell | None:
     """Load and validate a cell file; errors go to ``diags``."""

@@ -345,7 +345,7 @@ class DryrunBackend(CommandLedger):
         r = self.cell.wire.radius
         for holder in self.cell.holders.values():
             conn = self.cell.connector(holder.branch)
-            back = np.asarray(holder.pose.xyz) + np.array([conn.depth / 2, 0.0, 0.0])
+            back = np.asarray(self.cell.past_connector(holder.branch).p_world)
             if 0.0 <= p[0] - back[0] <= self.WIRE_REACH and abs(p[1] - back[1]) <= self.WIRE_SPREAD:
                 exits = back[2] + np.asarray(exit_heights(conn, self.cell.branches[holder.branch].wires))
                 return float(exits.min()), float(exits.max())

@@ -15,7 +15,7 @@ from pydantic import Field
 from tactree.planners.grasp_geometry import grasp_coordinate
 from tactree.skills.base import Program, SkillBehaviour, skill
 from tactree.skills.common import ArmName, MotionParams, approach, retreat
-from tactree.skills.wire_grasp import fingertip_pose, past_connector
+from tactree.skills.wire_grasp import fingertip_pose
 from tactree.trees.refs import BranchName
 from tactree.trees.units import Length, Velocity
 
@@ -47,7 +47,7 @@ class Separate(SkillBehaviour):
         arm, gripper = self.ctx.backend.arms[p.arm], self.ctx.backend.grippers[p.arm]
         conn = cell.connector(p.pick_from)
         depth = grasp_coordinate(conn.length, conn.first_wire_offset, conn.pitch, p.wires)
-        at = past_connector(cell, p.pick_from, p.standoff)
+        at = cell.past_connector(p.pick_from, p.standoff)
         entry = fingertip_pose(at, at.p_world[2] - depth)
         yield gripper.move(0.0, 0.05, 20.0)
         yield from approach(arm, entry, p.approach_height, p.speed)

@@ -29,7 +29,7 @@ from tactree.sim.cell_description import Cell
 from tactree.skills.base import Program, SkillBehaviour
 
 __all__ = ["OPEN_WIDTH", "WIRE_DISTANCE", "CONNECTOR_STANDOFF", "SLIDE_GAP", "Bundle", "Sweep", "sweep_for_wires", "take_wires",
-           "fingertip_pose", "board_floor", "past_connector", "connector_bundle", "connector_exit", "clip_bundle"]
+           "fingertip_pose", "board_floor", "connector_bundle", "connector_exit", "clip_bundle"]
 
 OPEN_WIDTH = 0.026
 """Finger opening while coming down around a bundle [m]: wide enough to gather wires that fan out sideways from
@@ -93,18 +93,12 @@ def board_floor(cell: Cell) -> float:
     return cell.board.height + BOARD_CLEARANCE
 
 
-def past_connector(cell: Cell, branch: str, along: float, height: float = 0.0) -> Pose:
-    """The point ``along`` past ``branch``'s locked connector's back face, the way its wires leave it (world +x), and
-    ``height`` over the connector's centre."""
-    return cell.holder_for(branch).pose.pose().offset((cell.connector(branch).depth / 2 + along, 0.0, height))
-
-
 def connector_bundle(cell: Cell, branch: str, standoff: float, wires: int | None = None, depth: float | None = None) -> Bundle:
     """The top ``wires`` wires (all by default) of ``branch`` just past its locked connector's back face: the
     exits l/2 − e − p·k counted from the housing's top, so the lowest taken lies one pitch above the depth
     ``depth`` below the centre (P_g of Eq. 3.5 when not given)."""
     conn = cell.connector(branch)
-    at = past_connector(cell, branch, standoff)
+    at = cell.past_connector(branch, standoff)
     n = cell.branches[branch].wires if wires is None else wires
     below = grasp_coordinate(conn.length, conn.first_wire_offset, conn.pitch, n) if depth is None else depth
     top = at.p_world[2] + exit_heights(conn, 1)[0]
@@ -115,7 +109,7 @@ def connector_bundle(cell: Cell, branch: str, standoff: float, wires: int | None
 def connector_exit(cell: Cell, branch: str) -> np.ndarray:
     """Where ``branch``'s wires leave its locked connector: the back face, at the middle exit's height [m]."""
     middle = float(np.mean(exit_heights(cell.connector(branch), cell.branches[branch].wires)))
-    return np.asarray(past_connector(cell, branch, 0.0, middle).p_world)
+    return np.asarray(cell.past_connector(branch, height=middle).p_world)
 
 
 def clip_bundle(cell: Cell, clip: str) -> Bundle:
