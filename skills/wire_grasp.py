@@ -160,15 +160,19 @@ def sweep_for_wires(node: SkillBehaviour, arm: Arm, gripper: Gripper, bundle: Bu
     highest: float | None = None
     lowest: float | None = None
     closest: float | None = None
-    run: list[float] = []
+    run_top, run_length = 0.0, 0  # height of the current run of near readings' first one, and how many
     while True:
         reading = gripper.proximity()
         tip = float(np.asarray(arm.pose().p_world)[2]) - FINGERTIP_DEPTH
         if reading is not None:
             closest = reading if closest is None else min(closest, reading)
-            run = [*run, tip] if reading <= max_distance else []
-            if len(run) >= CONFIRM_READINGS:
-                highest = run[0] if highest is None else highest
+            if reading > max_distance:
+                run_length = 0
+            else:
+                run_top = tip if run_length == 0 else run_top
+                run_length += 1
+            if run_length >= CONFIRM_READINGS:
+                highest = run_top if highest is None else highest
                 lowest = tip
         if down.done:
             return Sweep(start, end, highest, lowest, closest)
