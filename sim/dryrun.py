@@ -9,9 +9,10 @@ and one in each clip's channel next to the clip; the fingertip ToF reads
 so insertion logic can be exercised: while the tool point is inside a
 holder's seat (within ``capture_radius`` of its axis), the sensorized
 finger's pressure pattern shifts in proportion to the depth reached in the
-seat's last ``TAB_ZONE`` (where the tabs push back), and a
-connector pushed deep enough latches: lifting it pulls on the wrist like a
-spring (the pull test of PC). This is
+seat's last ``TAB_ZONE`` (where the tabs push back), the seat's floor
+pushes back on the wrist like a stiff spring, and a connector pushed deep
+enough latches: lifting it pulls on the wrist like a spring (the pull test
+of PC). This is
 **not** evidence that a skill works on a real or simulated cell; the MuJoCo
 backend is.
 """
@@ -104,7 +105,8 @@ class DryrunArm(_Device):
     def wrench(self) -> Wrench:
         overrides = self.world._active_signals("force", self.name)
         force = overrides[0].value if overrides and overrides[0].value is not None else self.world.faults.wrist_force.get(self.name, 0.0)
-        return Wrench(tuple(np.array([0.0, 0.0, -force]) + self.world._latch_tension(self)))  # type: ignore[arg-type]
+        contact = self.world._latch_tension(self) + self.world._floor_push(self)
+        return Wrench(tuple(np.array([0.0, 0.0, -force]) + contact))  # type: ignore[arg-type]
 
     def move_to(self, target: Pose, speed: float) -> Command:
         cmd = self._start("move_to", target=target.p_world)
@@ -288,6 +290,8 @@ class DryrunBackend(CommandLedger):
     """A gripper opened at most this much wider than a connector still holds it [m]."""
     LATCH_STIFFNESS = 5000.0
     """Tension per metre a latched connector is lifted (the pull test's spring) [N/m]."""
+    FLOOR_STIFFNESS = 20000.0
+    """Push back per metre a connector is driven past the bottom of its seat [N/m] (a rigid floor: 5 N in 0.25 mm)."""
 
     def __post_init__(self) -> None:
         self.clock = _Clock()
@@ -336,6 +340,13 @@ class DryrunBackend(CommandLedger):
                 lift = self._latched[name] - along
                 if lift > 0.0:
                     return holder.axis() * self.LATCH_STIFFNESS * lift
+        return np.zeros(3)
+
+    def _floor_push(self, arm: DryrunArm) -> np.ndarray:
+        """Force on the arm's wrist from a connector it drives past the bottom of a holder's seat: the floor pushing back [N]."""
+        for _, along, lateral, holder in self._holder_frames(arm):
+            if along > holder.seat_depth and lateral <= self.CAPTURE_RADIUS:
+                return -holder.axis() * self.FLOOR_STIFFNESS * (along - holder.seat_depth)
         return np.zeros(3)
 
     def wire_band(self, p: np.ndarray) -> tuple[float, float] | None:

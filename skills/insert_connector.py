@@ -18,6 +18,7 @@ from typing import Annotated
 import numpy as np
 from pydantic import Field
 
+from tactree.backend import Pose
 from tactree.errors import SkillFailure
 from tactree.skills.base import Program, SkillBehaviour, skill
 from tactree.skills.common import retreat, set_gripper
@@ -68,11 +69,16 @@ class InsertConnector(SkillBehaviour):
         tried: list[str] = []
         for du, dv in search_offsets(p.search_step, p.search_rings):
             start = nominal.offset(tuple(u * du + v * dv))
-            yield arm.move_to(arm.pose().offset(tuple(-axis * p.clearance)), p.speed)
-            yield arm.move_to(start.offset(tuple(-axis * p.clearance)), p.speed)
+            clear = start.offset(tuple(-axis * p.clearance))
+            # straight back out to the clearance height first: a housing lifted only a little from where it jammed
+            # still reaches past the tab posts' tops, and moving it sideways there drags it along the fingers
+            here = np.asarray(arm.pose().p_world)
+            out = here + axis * float(np.dot(np.asarray(clear.p_world) - here, axis))
+            yield arm.move_to(Pose(tuple(out), clear.rpy_world), p.speed)
+            yield arm.move_to(clear, p.speed)
             yield arm.move_to(start, p.speed)
             try:
-                seen = yield from insert_at(self, arm, p.arm, start, axis, p.limits(holder.seat_depth, conn.width))
+                seen = yield from insert_at(self, arm, p.arm, start, axis, p.limits(holder.seat_depth))
             except SkillFailure as missed:
                 tried.append(f"({du * 1e3:+.0f}, {dv * 1e3:+.0f}) mm: {missed}")
                 continue

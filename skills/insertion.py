@@ -5,19 +5,26 @@ insertion axis at constant speed while the tactile indicator ‖I_c‖ (Eq.
 3.1–3.2, rest taken once the held connector is still) is watched. The
 indicator rises when the housing meets resistance — the tabs giving way and
 the seat, but also a holder edge the housing landed on when the holder is
-not where the CAD says (the first failure mode of §3.4.2). A rise well
-short of the seat depth is such a landing and fails at once. A rise near it
-still does not prove locking. The fingers let go for a moment (held by
-the stiff arm, a latch plate still on the tab ridges stays there; free, the
-tabs snap it home, as they do when the thesis's procedure releases it),
-take it again, and a short *pull test* lifts it by ``pull_test`` while
-watching the wrist force along the axis: latched tabs hold it and the
-tension grows past ``pull_force``; a housing lying on an edge comes up
-freely. The tension counts from the unloaded wrist, not from the force
-before the lift: a housing jammed short of its seat is still pressed into
-it by the arm, and relieving that push reads like a pull (it let jammed
-housings pass as latched). Both numbers are reported in the reason either
-way.
+not where the CAD says (the first failure mode of §3.4.2).
+
+With ``verify`` off that rise ends the insertion, as in the thesis. With it
+on (the default) the push also watches how the wrist force grows with
+travel: the sprung tab ramps resist gradually, a holder edge or the seat's
+floor at once (``LANDING_FORCE`` within ``LANDING_STROKE``). Such a hard
+stop ends the push on the tick it is felt, before the stiff arm squeezes
+the housing up between the fingers. Far short of the seat depth it is a
+landing on the holder and fails. Near the seat it is the floor, or a
+housing jammed on a tab. There, after an indicator rise, a short *pull
+test* lifts the housing by ``pull_test`` while watching the wrist force
+along the axis: latched tabs hold it and the tension grows past
+``pull_force``; a jammed housing comes up freely. The fingers never let go
+before the pull test. Released, a jammed housing springs back off the tab
+ramps and tilts between the open fingers (up to 2 mm and 18°,
+bench/insertion_drift.py), and every later search point then pushes it
+with a wrong grasp. The tension counts from the unloaded wrist, not from
+the force before the lift: a jammed housing is still pressed into the
+holder by the arm, and relieving that push reads like a pull. Both numbers
+are reported in the reason either way.
 
 With ``compliance`` > 0 the push is compliant: re-planned every tick, it
 goes on along the axis at ``speed`` and sideways by ``compliance`` times the
@@ -37,7 +44,7 @@ from tactree.backend import Arm, Command, Pose
 from tactree.errors import SkillFailure
 from tactree.skills.base import Program, SkillBehaviour
 
-__all__ = ["RELEASE_GAP", "InsertionLimits", "insert_at", "insertion_frames"]
+__all__ = ["InsertionLimits", "insert_at", "insertion_frames"]
 
 SETTLE = 0.2
 """Wait before the pad's rest position is taken, so the carried branch stops swinging [s]."""
@@ -46,11 +53,20 @@ REST_FRAMES = 5
 DEBOUNCE = 0.06
 """How long the indicator must stay above its threshold to count, so one noisy frame does not end the insertion [s]."""
 EARLY_RISE = 4e-3
-"""An indicator rise this far short of the seat means the housing landed on the holder, not in it [m]."""
-RELEASE_GAP = 0.004
-"""How much wider than the connector the fingers open to let go of it before the pull test [m]."""
-RELEASE_SPEED = 0.05
-"""Finger speed of the release and re-grasp before the pull test [m/s]."""
+"""A hard stop or an indicator rise this far short of the seat means the housing landed on the holder, not in it [m]."""
+LANDING_FORCE = 5.0
+"""Rise of the push against the motion [N] within LANDING_STROKE of travel that makes a hard stop (with ``verify``)."""
+LANDING_STROKE = 5e-4
+"""Travel [m] over which a rise of LANDING_FORCE means a rigid edge or floor (≥ 10 N/mm), not the sprung tab ramps
+(about 2.5 N/mm on the simulated holders). Pushing on into an edge until the indicator's debounce ran out squeezed
+the housing up between the fingers by 0.2–1.2 mm per landing (bench/insertion_drift.py)."""
+PRESS_SPEED = 0.001
+"""Speed of the press into a hard stop near the seat until the indicator passes its threshold [m/s]."""
+PRESS_TRAVEL = 0.003
+"""Longest such press [m]: a compliant one may still slide down a chamfer (1 mm) and into the pocket."""
+SEAT_FORCE = 25.0
+"""Push at which that press gives up on the indicator [N]: seated housings passed their thresholds at up to 17 N
+(bench/tactile_calibration.py), a compliant LU11 push at 22 N; the grasp slips at 28 N."""
 PULL_SPEED = 0.004
 """Lift speed of the pull test [m/s]."""
 COMPLY_HORIZON = 0.04
@@ -69,11 +85,8 @@ class InsertionLimits:
     slip_force: float
     seat_depth: float
     """Travel from the insertion start to the locked pose (the holder's ``seat_depth``)."""
-    release_width: float
-    """Opening that lets go of the connector between the rise and the pull test [m]."""
-    grip_force: float
     verify: bool
-    """Check the landing depth and pull-test after the rise; off, the indicator alone decides (the thesis procedure)."""
+    """Stop at hard stops, check their depth and pull-test after the rise; off, the indicator alone decides (the thesis procedure)."""
     pull_test: float
     pull_force: float
     compliance: float = 0.0
@@ -102,52 +115,80 @@ def insert_at(node: SkillBehaviour, arm: Arm, gripper: str, start: Pose, axis: n
         yield None
     perception.indicator(gripper).tare(frames=REST_FRAMES)  # the rest position of Eq. 3.1, averaged over the frames
     begin = np.asarray(arm.pose().p_world)
-    insertion = node.send(arm.move_linear(tuple(axis), limits.speed, limits.max_travel))
+    insertion = node.send(_push_step(arm, begin, axis, 0.0, limits.speed, limits.max_travel, limits.compliance))
     peak = value = travel = 0.0
     above_since: float | None = None
+    rose = False
+    pushes: list[tuple[float, float]] = []  # (travel, push against the motion), one per tick
     while True:
         travel = float(np.dot(np.asarray(arm.pose().p_world) - begin, axis))
         if limits.compliance > 0 and travel < limits.max_travel:
             insertion.cancel()
-            insertion = node.send(_compliant_step(arm, begin, axis, travel, limits))
+            insertion = node.send(_push_step(arm, begin, axis, travel, limits.speed, limits.max_travel, limits.compliance))
         value = perception.indicator(gripper).value
-        force = arm.wrench().force_norm
+        peak = max(peak, value)
+        wrench = arm.wrench()
+        push = -float(np.dot(wrench.force, axis))
+        pushes.append((travel, push))
         if value >= limits.indicator_threshold:
             above_since = node.ctx.now() if above_since is None else above_since
-            if node.ctx.now() - above_since >= DEBOUNCE - 1e-9:
-                insertion.cancel()
-                break
+            rose = rose or node.ctx.now() - above_since >= DEBOUNCE - 1e-9
         else:
             above_since = None
-            peak = max(peak, value)
-        if force >= limits.slip_force:
+        if rose and not limits.verify:
             insertion.cancel()
-            raise SkillFailure(f"force {force:.1f} N reached the slip limit {limits.slip_force:.1f} N after {travel * 1e3:.1f} mm")
+            return f"indicator {value * 1e3:.2f} mm after {travel * 1e3:.1f} mm"
+        if wrench.force_norm >= limits.slip_force:
+            insertion.cancel()
+            raise SkillFailure(f"force {wrench.force_norm:.1f} N reached the slip limit {limits.slip_force:.1f} N after {travel * 1e3:.1f} mm")
+        rise = push - min(f for t, f in pushes if t >= travel - LANDING_STROKE)
+        if limits.verify and (rise >= LANDING_FORCE or (rose and travel < limits.seat_depth - EARLY_RISE)):
+            insertion.cancel()
+            break
         if travel >= limits.max_travel or (limits.compliance == 0 and insertion.done):
+            if rose:
+                raise SkillFailure(f"no hard stop within {travel * 1e3:.1f} mm after the indicator rose to {peak * 1e3:.2f} mm")
             raise SkillFailure(f"indicator {peak * 1e3:.2f} mm < {limits.indicator_threshold * 1e3:.2f} mm after {travel * 1e3:.1f} mm travel")
         yield None
-    seen = f"indicator {value * 1e3:.2f} mm after {travel * 1e3:.1f} mm"
-    if not limits.verify:
-        return seen
     if travel < limits.seat_depth - EARLY_RISE:
-        # Pushing on into a hard stop would only squeeze the housing out of position between the fingers.
-        raise SkillFailure(f"landed on the holder: {seen} of the {limits.seat_depth * 1e3:.1f} mm to the seat")
-    # Let go so the tabs can snap the housing home (held by the stiff arm, a plate still on the tab ridges stays
-    # there), then take it again for the pull test.
-    hand = node.ctx.backend.grippers[gripper]
-    yield hand.move(limits.release_width, RELEASE_SPEED, limits.grip_force)
-    yield node.sleep(SETTLE)
-    yield hand.move(0.0, RELEASE_SPEED, limits.grip_force)
-    yield node.sleep(SETTLE)
+        raise SkillFailure(f"landed on the holder: push {push:.1f} N after {travel * 1e3:.1f} mm of the "
+                           f"{limits.seat_depth * 1e3:.1f} mm to the seat (indicator {peak * 1e3:.2f} mm)")
+    if not rose:
+        # A floor or a jam before the indicator passed its threshold (on the floor, LU11 reads 0.14 mm at 7 N): press
+        # on slowly, so its debounce cannot drive the stiff arm into the stop, until it does or the push reaches
+        # SEAT_FORCE.
+        end = min(travel + PRESS_TRAVEL, limits.max_travel)
+        press = node.send(_push_step(arm, begin, axis, travel, PRESS_SPEED, end, limits.compliance))
+        above_since = stopped = None
+        while not rose:
+            if stopped is None and (push >= SEAT_FORCE or travel >= end - 1e-5 or (limits.compliance == 0 and press.done)):
+                press.cancel()
+                stopped = node.ctx.now()  # held there for one more debounce, so a rise that just began can count
+            if stopped is not None and node.ctx.now() - stopped >= DEBOUNCE - 1e-9:
+                break
+            yield None
+            travel = float(np.dot(np.asarray(arm.pose().p_world) - begin, axis))
+            if limits.compliance > 0 and stopped is None:
+                press.cancel()
+                press = node.send(_push_step(arm, begin, axis, travel, PRESS_SPEED, end, limits.compliance))
+            value = perception.indicator(gripper).value
+            peak = max(peak, value)
+            push = -float(np.dot(arm.wrench().force, axis))
+            above_since = (node.ctx.now() if above_since is None else above_since) if value >= limits.indicator_threshold else None
+            rose = above_since is not None and node.ctx.now() - above_since >= DEBOUNCE - 1e-9
+        press.cancel()
+    if not rose:
+        raise SkillFailure(f"indicator {peak * 1e3:.2f} mm < {limits.indicator_threshold * 1e3:.2f} mm at a hard stop: push "
+                           f"{push:.1f} N after {travel * 1e3:.1f} mm of the {limits.seat_depth * 1e3:.1f} mm to the seat")
+    seen = f"indicator {peak * 1e3:.2f} mm, hard stop at {travel * 1e3:.1f} mm, push {push:.1f} N"
     # Tension counts from the unloaded wrist (tared empty; a hanging part only adds its weight): a housing the arm
     # still presses into a hard stop pushes the tool back, and relieving that push at the start of the lift is no
     # tension (it made housings jammed on a tab pass the test).
-    seated = max(0.0, float(np.dot(arm.wrench().force, axis)))
     pull = node.send(arm.move_linear(tuple(-axis), PULL_SPEED, limits.pull_test))
     held = 0.0
     while True:
-        # tension: the held connector pulling the tool back along the insertion axis, from where it rested seated
-        held = max(held, float(np.dot(arm.wrench().force, axis)) - seated)
+        # tension: the held connector pulling the tool back along the insertion axis
+        held = max(held, float(np.dot(arm.wrench().force, axis)))
         if held >= limits.pull_force:
             pull.cancel()
             return f"{seen}, latched: pull test {held:.1f} N"
@@ -156,18 +197,22 @@ def insert_at(node: SkillBehaviour, arm: Arm, gripper: str, start: Pose, axis: n
         yield None
 
 
-def _compliant_step(arm: Arm, begin: np.ndarray, axis: np.ndarray, travel: float, limits: InsertionLimits) -> Command:
-    """The next stretch of a compliant push: on along ``axis`` at ``limits.speed`` for :data:`COMPLY_HORIZON`, and
-    sideways to where the side force on the wrist says the housing wants to go (``compliance`` × force, at most
-    :data:`COMPLY_LIMIT`), so a chamfer or a tab ramp that meets it guides it in instead of jamming it against a
-    stiff arm."""
+def _push_step(arm: Arm, begin: np.ndarray, axis: np.ndarray, travel: float, speed: float, end: float, compliance: float) -> Command:
+    """The push along ``axis`` from ``begin``, now ``travel`` along it, on at ``speed`` up to ``end``.
+
+    Stiff (``compliance`` 0): one straight move to ``end``. Compliant: only the next :data:`COMPLY_HORIZON` of it,
+    re-planned every tick, and sideways to where the side force on the wrist says the housing wants to go
+    (``compliance`` × force, at most :data:`COMPLY_LIMIT`), so a chamfer or a tab ramp that meets it guides it in
+    instead of jamming it against a stiff arm."""
+    if compliance == 0:
+        return arm.move_linear(tuple(axis), speed, max(end - travel, 1e-7))
     here = np.asarray(arm.pose().p_world)
     force = np.asarray(arm.wrench().force)
     side = force - np.dot(force, axis) * axis
-    give = np.clip(limits.compliance * side, -COMPLY_LIMIT, COMPLY_LIMIT)
-    goal = begin + axis * min(travel + limits.speed * COMPLY_HORIZON, limits.max_travel) + give
+    give = np.clip(compliance * side, -COMPLY_LIMIT, COMPLY_LIMIT)
+    goal = begin + axis * min(travel + speed * COMPLY_HORIZON, end) + give
     step = goal - here
     length = float(np.linalg.norm(step))
     if length < 1e-7:
-        return arm.move_linear(tuple(axis), limits.speed, 1e-7)
+        return arm.move_linear(tuple(axis), speed, 1e-7)
     return arm.move_linear(tuple(step / length), length / COMPLY_HORIZON, length)

@@ -10,6 +10,8 @@ from __future__ import annotations
 import textwrap
 from pathlib import Path
 
+import numpy as np
+
 import tactree
 from tactree.skills.insert_connector import search_offsets
 
@@ -41,14 +43,18 @@ tree:
 """
 
 
-def _run(tmp_path: Path, text: str, shift_mm: tuple[float, float]):
+def _world(tmp_path: Path, text: str, shift_mm: tuple[float, float]):
     from tactree.sim.backend import SimBackend
     from tactree.sim.faults import SimFaults
 
     path = tmp_path / "spec.yaml"
     path.write_text(textwrap.dedent(text), encoding="utf-8")
     spec = tactree.load(path)
-    world = SimBackend(spec.cell, SimFaults(shift={"holder_LU11": [shift_mm[0], shift_mm[1], 0.0]}), seed=1)
+    return spec, SimBackend(spec.cell, SimFaults(shift={"holder_LU11": [shift_mm[0], shift_mm[1], 0.0]}), seed=1)
+
+
+def _run(tmp_path: Path, text: str, shift_mm: tuple[float, float]):
+    spec, world = _world(tmp_path, text, shift_mm)
     result = tactree.run(spec, backend=world, seed=1)
     return result, world.truth.connector_locked("LU11")
 
@@ -66,7 +72,7 @@ def test_a_moved_holder_fails_the_pull_test_without_recovery(tmp_path: Path) -> 
     result, locked = _run(tmp_path, PLACE, (0.0, 4.0))
     assert result.status == "FAILURE"
     assert result.failure is not None and result.failure.node == "Place LU11"
-    assert result.failure.reason.startswith(("landed on the holder: indicator", "not latched: pull test")), result.failure.reason
+    assert result.failure.reason.startswith(("landed on the holder: push", "not latched: pull test")), result.failure.reason
     assert not locked
 
 
@@ -77,6 +83,30 @@ def test_a_housing_jammed_short_of_its_seat_fails_the_pull_test(tmp_path: Path) 
     assert not locked
     assert result.status == "FAILURE"
     assert result.failure is not None and result.failure.reason.startswith("not latched: pull test"), result.failure.reason
+
+
+def test_failed_insertions_leave_the_housing_where_the_fingers_took_it(tmp_path: Path) -> None:
+    """Holder 1 mm off and the search after PC: the jammed and landed attempts stop at the hard stop and pull-test
+    without letting go, so until it latches the housing stays put between the fingers (the ground truth, in the
+    tool frame: 0.04 mm from the grasp to the latch; 8 mm before). Letting
+    go of a jammed housing sprang it 2 mm up the fingers, and pushing through the indicator's debounce into an
+    edge squeezed it up by up to 1.2 mm a landing; every later search point then pushed with a wrong grasp."""
+    spec, world = _world(tmp_path, WITH_RECOVERY, (1.0, 0.0))
+    width = spec.cell.connector("LU11").width
+    held: list[np.ndarray] = []
+
+    def watch(backend) -> None:  # type: ignore[no-untyped-def]
+        if abs(backend.grippers["left"].width() - width) < 1e-3 and not backend.truth.connector_locked("LU11"):
+            pos, _ = backend.truth.connector_pose("LU11")
+            tcp = backend.arms["left"].pose()
+            held.append(tcp.rotation().T @ (pos - np.asarray(tcp.p_world)))
+
+    world.add_step_observer(watch)
+    result = tactree.run(spec, backend=world, seed=1)
+    assert result.recoveries["selector › guards Search LU11 › Search LU11"]["ran"]
+    along_tool = np.array(held)[25:, 2]  # from half a second after the grasp closed until the tabs hold it
+    drift = abs(float(np.median(along_tool[-25:]) - np.median(along_tool[:25])))
+    assert drift < 0.3e-3, f"the housing moved {drift * 1e3:.2f} mm along the fingers"
 
 
 def test_the_search_never_claims_a_lock_that_is_not_there(tmp_path: Path) -> None:
