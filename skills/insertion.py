@@ -100,12 +100,13 @@ def insertion_frames(holder_pose: Pose, axis: np.ndarray, grasp_height: float, s
 
 
 def insert_at(node: SkillBehaviour, arm: Arm, gripper: str, start: Pose, axis: np.ndarray, limits: InsertionLimits) -> Program:
-    """From ``start`` (the arm already there), push along ``axis`` until ``gripper``'s indicator rises, then pull-test.
+    """From ``start`` (the arm already there), push along ``axis`` until ``gripper``'s indicator rises (``verify``
+    off) or to a hard stop near the seat with the indicator risen, then pull-test (see the module docstring).
 
     The indicator is the run's shared :class:`~tactree.perception.tactile_indicator.ContactIndicator`,
     tared here, so the logged ``tactile.indicator`` is the value this insertion acts on.
 
-    Returns a sentence with the indicator, travel and pull force on success; raises
+    Returns a sentence with the indicator, the stop and the pull force on success; raises
     :class:`SkillFailure` with the values seen on each way of failing.
     """
     yield node.sleep(SETTLE)
