@@ -93,6 +93,22 @@ class InsertionLimits:
     """Sideways give of the arm per newton of side force on the wrist while pushing [m/N] (0: stiff)."""
 
 
+@dataclass
+class _Rise:
+    """The indicator's debounced rise: above ``threshold`` for DEBOUNCE of run time, and the highest value seen."""
+
+    threshold: float
+    peak: float = 0.0
+    since: float | None = None
+    """Run time the indicator went above the threshold, ``None`` while under it."""
+
+    def update(self, value: float, now: float) -> bool:
+        """Take one reading at ``now``; whether the indicator has now been above the threshold for DEBOUNCE."""
+        self.peak = max(self.peak, value)
+        self.since = (now if self.since is None else self.since) if value >= self.threshold else None
+        return self.since is not None and now - self.since >= DEBOUNCE - 1e-9
+
+
 def insertion_frames(holder_pose: Pose, axis: np.ndarray, grasp_height: float, seat_depth: float) -> tuple[Pose, Pose]:
     """(TCP pose at the locked connector, TCP pose where the insertion starts) for a connector held ``grasp_height`` above its centre."""
     locked = holder_pose.offset(tuple(-axis * grasp_height))
@@ -116,26 +132,25 @@ def insert_at(node: SkillBehaviour, arm: Arm, gripper: str, start: Pose, axis: n
         yield None
     perception.indicator(gripper).tare(frames=REST_FRAMES)  # the rest position of Eq. 3.1, averaged over the frames
     begin = np.asarray(arm.pose().p_world)
+
+    def travelled() -> float:
+        return float(np.dot(np.asarray(arm.pose().p_world) - begin, axis))
+
     insertion = node.send(_push_step(arm, begin, axis, 0.0, limits.speed, limits.max_travel, limits.compliance))
-    peak = value = travel = 0.0
-    above_since: float | None = None
+    indicator = _Rise(limits.indicator_threshold)
+    value = travel = 0.0
     rose = False
     pushes: list[tuple[float, float]] = []  # (travel, push against the motion), one per tick
     while True:
-        travel = float(np.dot(np.asarray(arm.pose().p_world) - begin, axis))
+        travel = travelled()
         if limits.compliance > 0 and travel < limits.max_travel:
             insertion.cancel()
             insertion = node.send(_push_step(arm, begin, axis, travel, limits.speed, limits.max_travel, limits.compliance))
         value = perception.indicator(gripper).value
-        peak = max(peak, value)
+        rose = indicator.update(value, node.ctx.now()) or rose
         wrench = arm.wrench()
         push = -float(np.dot(wrench.force, axis))
         pushes.append((travel, push))
-        if value >= limits.indicator_threshold:
-            above_since = node.ctx.now() if above_since is None else above_since
-            rose = rose or node.ctx.now() - above_since >= DEBOUNCE - 1e-9
-        else:
-            above_since = None
         if rose and not limits.verify:
             insertion.cancel()
             return f"indicator {value * 1e3:.2f} mm after {travel * 1e3:.1f} mm"
@@ -148,19 +163,20 @@ def insert_at(node: SkillBehaviour, arm: Arm, gripper: str, start: Pose, axis: n
             break
         if travel >= limits.max_travel or (limits.compliance == 0 and insertion.done):
             if rose:
-                raise SkillFailure(f"no hard stop within {travel * 1e3:.1f} mm after the indicator rose to {peak * 1e3:.2f} mm")
-            raise SkillFailure(f"indicator {peak * 1e3:.2f} mm < {limits.indicator_threshold * 1e3:.2f} mm after {travel * 1e3:.1f} mm travel")
+                raise SkillFailure(f"no hard stop within {travel * 1e3:.1f} mm after the indicator rose to {indicator.peak * 1e3:.2f} mm")
+            raise SkillFailure(f"indicator {indicator.peak * 1e3:.2f} mm < {limits.indicator_threshold * 1e3:.2f} mm after {travel * 1e3:.1f} mm travel")
         yield None
     if travel < limits.seat_depth - EARLY_RISE:
         raise SkillFailure(f"landed on the holder: push {push:.1f} N after {travel * 1e3:.1f} mm of the "
-                           f"{limits.seat_depth * 1e3:.1f} mm to the seat (indicator {peak * 1e3:.2f} mm)")
+                           f"{limits.seat_depth * 1e3:.1f} mm to the seat (indicator {indicator.peak * 1e3:.2f} mm)")
     if not rose:
         # A floor or a jam before the indicator passed its threshold (on the floor, LU11 reads 0.14 mm at 7 N): press
         # on slowly, so its debounce cannot drive the stiff arm into the stop, until it does or the push reaches
         # SEAT_FORCE.
         end = min(travel + PRESS_TRAVEL, limits.max_travel)
         press = node.send(_push_step(arm, begin, axis, travel, PRESS_SPEED, end, limits.compliance))
-        above_since = stopped = None
+        indicator.since = None  # the press's own debounce
+        stopped: float | None = None
         while not rose:
             if stopped is None and (push >= SEAT_FORCE or travel >= end - 1e-5 or (limits.compliance == 0 and press.done)):
                 press.cancel()
@@ -168,20 +184,17 @@ def insert_at(node: SkillBehaviour, arm: Arm, gripper: str, start: Pose, axis: n
             if stopped is not None and node.ctx.now() - stopped >= DEBOUNCE - 1e-9:
                 break
             yield None
-            travel = float(np.dot(np.asarray(arm.pose().p_world) - begin, axis))
+            travel = travelled()
             if limits.compliance > 0 and stopped is None:
                 press.cancel()
                 press = node.send(_push_step(arm, begin, axis, travel, PRESS_SPEED, end, limits.compliance))
-            value = perception.indicator(gripper).value
-            peak = max(peak, value)
+            rose = indicator.update(perception.indicator(gripper).value, node.ctx.now())
             push = -float(np.dot(arm.wrench().force, axis))
-            above_since = (node.ctx.now() if above_since is None else above_since) if value >= limits.indicator_threshold else None
-            rose = above_since is not None and node.ctx.now() - above_since >= DEBOUNCE - 1e-9
         press.cancel()
     if not rose:
-        raise SkillFailure(f"indicator {peak * 1e3:.2f} mm < {limits.indicator_threshold * 1e3:.2f} mm at a hard stop: push "
+        raise SkillFailure(f"indicator {indicator.peak * 1e3:.2f} mm < {limits.indicator_threshold * 1e3:.2f} mm at a hard stop: push "
                            f"{push:.1f} N after {travel * 1e3:.1f} mm of the {limits.seat_depth * 1e3:.1f} mm to the seat")
-    seen = f"indicator {peak * 1e3:.2f} mm, hard stop at {travel * 1e3:.1f} mm, push {push:.1f} N"
+    seen = f"indicator {indicator.peak * 1e3:.2f} mm, hard stop at {travel * 1e3:.1f} mm, push {push:.1f} N"
     # Tension counts from the unloaded wrist (tared empty; a hanging part only adds its weight): a housing the arm
     # still presses into a hard stop pushes the tool back, and relieving that push at the start of the lift is no
     # tension (it made housings jammed on a tab pass the test).
