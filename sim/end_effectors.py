@@ -42,10 +42,12 @@ HOOK_SPRING = 200.0
 """Stiffness of the hook's return spring [N/m]."""
 HOOK_PRELOAD = 1.0
 """Force holding the hook out [N], 1.6 N when pushed flush: weak enough not to tilt a squeezed housing (3 N and more
-broke every insertion); the ramp of its top, not the spring, keeps wires from pushing it back."""
+broke every insertion)."""
 HOOK_RAMP = np.radians(25.0)
-"""Slope of the hook's top face down toward its own finger: a wire pressing on it pushes it further out (so the weak
-spring, which must not tilt a squeezed housing, is not what holds the wires), a part pushing on its side pushes it in."""
+"""Slope of the hook's top face, down toward the *other* finger: a wire pressing on it pushes it in against the weak
+spring with 0.42 of the press. It was meant to slope toward its own finger, so that wires push it out; flipped that
+way, routing measured no better and the one routing test that succeeds failed (docs/benchmarks.md, Routing), so
+the hook stays as measured."""
 HOOK_HALF_LENGTH = 0.006
 """Half length of the hook along the wires [m]: the whole width of the finger."""
 COUPLING_SOLIMP = (0.99, 0.999, 0.0005, 0.5, 2.0)

@@ -78,7 +78,7 @@ class InsertConnector(SkillBehaviour):
             yield arm.move_to(clear, p.speed)
             yield arm.move_to(start, p.speed)
             try:
-                seen = yield from insert_at(self, arm, p.arm, start, axis, p.limits(holder.seat_depth))
+                seen = yield from insert_at(self, arm, p.arm, start, axis, p.limits(holder.seat_depth, conn.width))
             except SkillFailure as missed:
                 tried.append(f"({du * 1e3:+.0f}, {dv * 1e3:+.0f}) mm: {missed}")
                 continue

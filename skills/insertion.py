@@ -17,8 +17,11 @@ landing on the holder and fails. Near the seat it is the floor, or a
 housing jammed on a tab. There, after an indicator rise, a short *pull
 test* lifts the housing by ``pull_test`` while watching the wrist force
 along the axis: latched tabs hold it and the tension grows past
-``pull_force``; a jammed housing comes up freely. The fingers never let go
-before the pull test. Released, a jammed housing springs back off the tab
+``pull_force``; a jammed housing comes up freely. Only a hard stop at the
+seat depth (within ``SEATED_BAND``) lets go of the housing for a moment
+before the pull test: held by the stiff arm, a latch plate left on the tab
+ridges stays there, free, the tabs snap it home. Short of the seat the
+fingers hold on: released, a housing jammed on a tab springs back off the
 ramps and tilts between the open fingers (up to 2 mm and 18°,
 bench/insertion_drift.py), and every later search point then pushes it
 with a wrong grasp. The tension counts from the unloaded wrist, not from
@@ -44,7 +47,7 @@ from tactree.backend import Arm, Command, Pose
 from tactree.errors import SkillFailure
 from tactree.skills.base import Program, SkillBehaviour
 
-__all__ = ["InsertionLimits", "insert_at", "insertion_frames"]
+__all__ = ["RELEASE_GAP", "InsertionLimits", "insert_at", "insertion_frames", "rise_within_stroke"]
 
 SETTLE = 0.2
 """Wait before the pad's rest position is taken, so the carried branch stops swinging [s]."""
@@ -67,6 +70,16 @@ PRESS_TRAVEL = 0.003
 SEAT_FORCE = 25.0
 """Push at which that press gives up on the indicator [N]: seated housings passed their thresholds at up to 17 N
 (bench/tactile_calibration.py), a compliant LU11 push at 22 N; the grasp slips at 28 N."""
+SEATED_BAND = 5e-4
+"""A hard stop at most this far short of the seat depth is at the seat: the fingers let go before the pull test [m].
+MO6 plates held on the tab ridges stopped 0.3 mm past the seat depth, housings jammed on a tab 1–2 mm short of it.
+Letting go within 2.5 mm snapped 3 of 10 MO6 first insertions home under the thesis-cell faults (1 of 10 within
+0.5 mm), but a jammed LU11 then sprang 3.4 mm up the fingers during the search, and the connector stage passed no
+more trials (2 of 10 either way; docs/benchmarks.md)."""
+RELEASE_GAP = 0.004
+"""How much wider than the connector the fingers open to let go of it at the seat [m]."""
+RELEASE_SPEED = 0.05
+"""Finger speed of that release and the re-grasp [m/s]."""
 PULL_SPEED = 0.004
 """Lift speed of the pull test [m/s]."""
 COMPLY_HORIZON = 0.04
@@ -89,6 +102,10 @@ class InsertionLimits:
     """Stop at hard stops, check their depth and pull-test after the rise; off, the indicator alone decides (the thesis procedure)."""
     pull_test: float
     pull_force: float
+    release_width: float
+    """Opening that lets go of the connector at the seat before the pull test [m]."""
+    grip_force: float
+    """Squeeze of the re-grasp after that release [N]."""
     compliance: float = 0.0
     """Sideways give of the arm per newton of side force on the wrist while pushing [m/N] (0: stiff)."""
 
@@ -107,6 +124,13 @@ class _Rise:
         self.peak = max(self.peak, value)
         self.since = (now if self.since is None else self.since) if value >= self.threshold else None
         return self.since is not None and now - self.since >= DEBOUNCE - 1e-9
+
+
+def rise_within_stroke(pushes: list[tuple[float, float]], travel: float, push: float) -> float:
+    """How much the push against the motion [N] rose over the last LANDING_STROKE of ``travel``, given the
+    (travel, push) of every tick so far: from the lowest push in that stroke, or from the unloaded wrist if that
+    was lower (a compliant push re-planned every tick can dip below zero, and coming back from the dip is no stop)."""
+    return push - max(0.0, min(f for t, f in pushes if t >= travel - LANDING_STROKE))
 
 
 def insertion_frames(holder_pose: Pose, axis: np.ndarray, grasp_height: float, seat_depth: float) -> tuple[Pose, Pose]:
@@ -157,8 +181,7 @@ def insert_at(node: SkillBehaviour, arm: Arm, gripper: str, start: Pose, axis: n
         if wrench.force_norm >= limits.slip_force:
             insertion.cancel()
             raise SkillFailure(f"force {wrench.force_norm:.1f} N reached the slip limit {limits.slip_force:.1f} N after {travel * 1e3:.1f} mm")
-        rise = push - min(f for t, f in pushes if t >= travel - LANDING_STROKE)
-        if limits.verify and (rise >= LANDING_FORCE or (rose and travel < limits.seat_depth - EARLY_RISE)):
+        if limits.verify and (rise_within_stroke(pushes, travel, push) >= LANDING_FORCE or (rose and travel < limits.seat_depth - EARLY_RISE)):
             insertion.cancel()
             break
         if travel >= limits.max_travel or (limits.compliance == 0 and insertion.done):
@@ -195,6 +218,13 @@ def insert_at(node: SkillBehaviour, arm: Arm, gripper: str, start: Pose, axis: n
         raise SkillFailure(f"indicator {indicator.peak * 1e3:.2f} mm < {limits.indicator_threshold * 1e3:.2f} mm at a hard stop: push "
                            f"{push:.1f} N after {travel * 1e3:.1f} mm of the {limits.seat_depth * 1e3:.1f} mm to the seat")
     seen = f"indicator {indicator.peak * 1e3:.2f} mm, hard stop at {travel * 1e3:.1f} mm, push {push:.1f} N"
+    if travel >= limits.seat_depth - SEATED_BAND:
+        hand = node.ctx.backend.grippers[gripper]
+        yield hand.move(limits.release_width, RELEASE_SPEED, limits.grip_force)
+        yield node.sleep(SETTLE)
+        yield hand.move(0.0, RELEASE_SPEED, limits.grip_force)
+        yield node.sleep(SETTLE)
+        seen += ", let go at the seat"
     # Tension counts from the unloaded wrist (tared empty; a hanging part only adds its weight): a housing the arm
     # still presses into a hard stop pushes the tool back, and relieving that push at the start of the lift is no
     # tension (it made housings jammed on a tab pass the test).

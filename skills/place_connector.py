@@ -23,7 +23,7 @@ from pydantic import Field
 from tactree.backend import Pose
 from tactree.skills.base import Program, SkillBehaviour, skill
 from tactree.skills.common import ArmName, GripForce, MotionParams, approach, retreat, set_gripper
-from tactree.skills.insertion import InsertionLimits, insert_at, insertion_frames
+from tactree.skills.insertion import RELEASE_GAP, InsertionLimits, insert_at, insertion_frames
 from tactree.trees.refs import BranchName
 from tactree.trees.units import ComplianceMM, Force, Length, LengthMM, Velocity
 
@@ -50,9 +50,10 @@ class InsertionParams(MotionParams):
     compliance: Annotated[ComplianceMM, Field(ge=0, le=5e-3, description="sideways give of the arm per newton of side force while pushing (bare mm/N; 0: stiff, as the thesis's arm)")] = 0.0
     arm: ArmName = "left"
 
-    def limits(self, seat_depth: float) -> InsertionLimits:
+    def limits(self, seat_depth: float, width: float) -> InsertionLimits:
+        """The limits of one insertion into a holder ``seat_depth`` deep of a connector ``width`` wide [m]."""
         return InsertionLimits(abs(self.vel_max) or 0.01, self.indicator_threshold, self.max_travel, self.slip_force, seat_depth,
-                               self.verify, self.pull_test, self.pull_force, self.compliance)
+                               self.verify, self.pull_test, self.pull_force, width + RELEASE_GAP, self.grip_force, self.compliance)
 
 
 class PlaceConnectorParams(InsertionParams):
@@ -93,7 +94,7 @@ class PlaceConnector(SkillBehaviour):
         yield arm.move_to(Pose(above.offset(tuple(exit_side * p.wire_lead)).p_world, locked.rpy_world), p.speed)
         yield arm.move_to(above, p.speed)
         yield arm.move_to(start, p.speed)
-        seen = yield from insert_at(self, arm, p.arm, start, axis, p.limits(holder.seat_depth))
+        seen = yield from insert_at(self, arm, p.arm, start, axis, p.limits(holder.seat_depth, conn.width))
         yield from set_gripper(gripper, 0.04)
         yield from retreat(arm, p.approach_height, p.speed)
         return f"{p.connector} locked: {seen}"

@@ -57,7 +57,7 @@ def params(**values: str) -> str:
 # -- every skill succeeds on the default cell ----------------------------------
 
 SUCCESS_CASES = {
-    "place_connector": (params(connector="LU11"), r"LU11 locked: indicator (\d+\.\d\d) mm, hard stop at \d+\.\d mm, push \d+\.\d N, latched: pull test \d+\.\d N"),
+    "place_connector": (params(connector="LU11"), r"LU11 locked: indicator (\d+\.\d\d) mm, hard stop at \d+\.\d mm, push \d+\.\d N, let go at the seat, latched: pull test \d+\.\d N"),
     "grasp_wires": (params(pick_from="LU11", wires="3", proximity="true"), r"grasped 3 wires of LU11 at P_g = 8\.0 mm \(fingertips at [0-9.]+ mm\)"),
     "separate": (params(pick_from="MO6", wires="2"), r"separated 2 wires of MO6"),
     "route": (params(pick_from="LU11", clips="[clip2, clip3, clip5]", lateral="[0, -1, 0]"), r"routed LU11 through clip2, clip3, clip5"),
@@ -97,7 +97,7 @@ def test_insert_connector_latches_a_connector_already_in_the_gripper(write_spec)
     assert result.status == "SUCCESS", result.failure and result.failure.format()
     node = next(n for n in root.iterate() if n.name == "Under test")
     assert re.fullmatch(r"LU11 locked at search point \(\+0, \+0\) mm after 0 misses: indicator \d+\.\d\d mm, hard stop at \d+\.\d mm, "
-                        r"push \d+\.\d N, latched: pull test \d+\.\d N", node.feedback_message), node.feedback_message
+                        r"push \d+\.\d N, let go at the seat, latched: pull test \d+\.\d N", node.feedback_message), node.feedback_message
 
 
 @pytest.mark.parametrize("skill", list(SUCCESS_CASES))
