@@ -46,6 +46,7 @@ import numpy as np
 from tactree.backend import Arm, Command, Pose
 from tactree.errors import SkillFailure
 from tactree.skills.base import Program, SkillBehaviour
+from tactree.skills.common import set_gripper
 
 __all__ = ["RELEASE_GAP", "InsertionLimits", "insert_at", "insertion_frames", "rise_within_stroke"]
 
@@ -78,8 +79,6 @@ Letting go within 2.5 mm snapped 3 of 10 MO6 first insertions home under the the
 more trials (2 of 10 either way; docs/benchmarks.md)."""
 RELEASE_GAP = 0.004
 """How much wider than the connector the fingers open to let go of it at the seat [m]."""
-RELEASE_SPEED = 0.05
-"""Finger speed of that release and the re-grasp [m/s]."""
 PULL_SPEED = 0.004
 """Lift speed of the pull test [m/s]."""
 COMPLY_HORIZON = 0.04
@@ -220,9 +219,9 @@ def insert_at(node: SkillBehaviour, arm: Arm, gripper: str, start: Pose, axis: n
     seen = f"indicator {indicator.peak * 1e3:.2f} mm, hard stop at {travel * 1e3:.1f} mm, push {push:.1f} N"
     if travel >= limits.seat_depth - SEATED_BAND:
         hand = node.ctx.backend.grippers[gripper]
-        yield hand.move(limits.release_width, RELEASE_SPEED, limits.grip_force)
+        yield from set_gripper(hand, limits.release_width, force=limits.grip_force)
         yield node.sleep(SETTLE)
-        yield hand.move(0.0, RELEASE_SPEED, limits.grip_force)
+        yield from set_gripper(hand, 0.0, force=limits.grip_force)
         yield node.sleep(SETTLE)
         seen += ", let go at the seat"
     # Tension counts from the unloaded wrist (tared empty; a hanging part only adds its weight): a housing the arm
