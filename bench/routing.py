@@ -8,7 +8,7 @@ PC latches and what is measured is the routing). It records what R said
 connector locked, and how many of the branch's wires each clip retains. R
 cannot see the last; the table puts it beside the verdict.
 
-    .venv/bin/python bench/routing.py [--branch LU11] [--clips clip2 clip3 clip5] [--seeds 1 2 3 4 5 6 7 8]
+    .venv/bin/python bench/routing.py [--branch LU11] [--clips clip2 clip3 clip4 clip5] [--seeds 1 2 3 4 5 6 7 8]
                                       [--faults FILE] [--workers 2] [--json OUT.json]
 """
 
@@ -75,7 +75,7 @@ def one(args: tuple[str, list[str], int, str]) -> dict:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--branch", default="LU11")
-    ap.add_argument("--clips", nargs="+", default=["clip2", "clip3", "clip5"])
+    ap.add_argument("--clips", nargs="+", default=["clip2", "clip3", "clip4", "clip5"])
     ap.add_argument("--seeds", nargs="+", type=int, default=list(range(1, 9)))
     ap.add_argument("--faults", type=Path, help="faults file (default: wires and sensors vary, poses exact)")
     ap.add_argument("--workers", type=int, default=2)

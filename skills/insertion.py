@@ -124,6 +124,12 @@ class _Rise:
         self.since = (now if self.since is None else self.since) if value >= self.threshold else None
         return self.since is not None and now - self.since >= DEBOUNCE - 1e-9
 
+    def describe(self) -> str:
+        """Why the indicator has not risen: it stayed under the threshold, or passed it for less than DEBOUNCE."""
+        if self.peak < self.threshold:
+            return f"indicator {self.peak * 1e3:.2f} mm < {self.threshold * 1e3:.2f} mm"
+        return f"indicator peaked at {self.peak * 1e3:.2f} mm ≥ {self.threshold * 1e3:.2f} mm but not for the {DEBOUNCE:.2f} s debounce"
+
 
 def rise_within_stroke(pushes: list[tuple[float, float]], travel: float, push: float) -> float:
     """How much the push against the motion [N] rose over the last LANDING_STROKE of ``travel``, given the
@@ -186,7 +192,7 @@ def insert_at(node: SkillBehaviour, arm: Arm, gripper: str, start: Pose, axis: n
         if travel >= limits.max_travel or (limits.compliance == 0 and insertion.done):
             if rose:
                 raise SkillFailure(f"no hard stop within {travel * 1e3:.1f} mm after the indicator rose to {indicator.peak * 1e3:.2f} mm")
-            raise SkillFailure(f"indicator {indicator.peak * 1e3:.2f} mm < {limits.indicator_threshold * 1e3:.2f} mm after {travel * 1e3:.1f} mm travel")
+            raise SkillFailure(f"{indicator.describe()} after {travel * 1e3:.1f} mm travel")
         yield None
     if travel < limits.seat_depth - EARLY_RISE:
         raise SkillFailure(f"landed on the holder: push {push:.1f} N after {travel * 1e3:.1f} mm of the "
@@ -214,7 +220,7 @@ def insert_at(node: SkillBehaviour, arm: Arm, gripper: str, start: Pose, axis: n
             push = -float(np.dot(arm.wrench().force, axis))
         press.cancel()
     if not rose:
-        raise SkillFailure(f"indicator {indicator.peak * 1e3:.2f} mm < {limits.indicator_threshold * 1e3:.2f} mm at a hard stop: push "
+        raise SkillFailure(f"{indicator.describe()} at a hard stop: push "
                            f"{push:.1f} N after {travel * 1e3:.1f} mm of the {limits.seat_depth * 1e3:.1f} mm to the seat")
     seen = f"indicator {indicator.peak * 1e3:.2f} mm, hard stop at {travel * 1e3:.1f} mm, push {push:.1f} N"
     if travel >= limits.seat_depth - SEATED_BAND:

@@ -53,6 +53,6 @@ class PushDown(SkillBehaviour):
             if k == 0:  # closed, the fingertips are one pusher (closed over the clip, not over what the arm left behind)
                 yield arm.move_to(fingertip_pose(push_pose(seat, side * p.side_offset), seat.p_world[2] + p.approach_height), p.speed)
                 yield self.ctx.backend.grippers[p.arm].move(0.0, 0.05, 20.0)
-            yield from push_into_clip(arm, seat, side * p.side_offset, p.depth, speed=p.speed, push_speed=p.push_speed,
+            yield from push_into_clip(self, arm, seat, side * p.side_offset, p.depth, speed=p.speed, push_speed=p.push_speed,
                                       approach_height=p.approach_height)
         return f"pushed down at {', '.join(p.clips)}"

@@ -67,7 +67,7 @@ from tactree.skills.wire_grasp import (
 from tactree.trees.refs import BranchName, ClipName
 from tactree.trees.units import AngleDeg, Force, Length, LengthMM, Velocity
 
-__all__ = ["Route", "RouteParams", "taut_arc", "check_bundle", "retention_failure"]
+__all__ = ["Route", "RouteParams", "taut_arc", "clamp_overshoot", "check_bundle", "retention_failure"]
 
 Vec3 = Annotated[list[Length], Field(min_length=3, max_length=3)]
 
@@ -84,6 +84,14 @@ CHECK_BEFORE = 0.013
 6 mm along the wires each side of the tool and the clip 4 mm each side of its centre, so they come down just clear
 of it; there a held wire runs straight from the anchor into the channel, while past the clip it goes wherever the
 gripper left it."""
+CLIP_HALF_LENGTH = 0.004
+"""Half a clip's length along its wires [m] (the cell's clips, §3.3.5, are 8 mm long)."""
+FINGER_HALF_REACH = 0.006
+"""How far the fingers reach along the wires each side of the tool [m]."""
+CLIP_CLEARANCE = 0.004
+"""Gap R keeps between the fingers and a clip it is not entering when it clamps past a clip [m]."""
+LINE_WIDTH = 0.02
+"""A clip whose centre lies within this of a clip's axis (sideways) stands on that clip's line [m]."""
 RETAINED_BAND = 0.003
 """How far above or below the line from the anchor into a clip's channel the wires seen CHECK_BEFORE before it may
 lie and still count as held [m]; a wire riding over the clip's top (9 mm over the channel) or lying on the board
@@ -190,7 +198,8 @@ class Route(SkillBehaviour):
         over = seat.p_world[2] + p.carry
         pre = seat.offset(tuple(seat.rotation() @ np.asarray(p.offset) - axis * PRE_POSITION))
         yield arm.move_to(fingertip_pose(pre, over), p.route_speed)
-        past = fingertip_pose(Pose(seat.offset(tuple(axis * p.overshoot)).p_world, turned.rpy_world), over)
+        overshoot = clamp_overshoot(cell, clip, p.overshoot)
+        past = fingertip_pose(Pose(seat.offset(tuple(axis * overshoot)).p_world, turned.rpy_world), over)
         yield arm.move_to(past, p.route_speed)
         yield gripper.move(0.0, 0.05, p.clamp_force)
         target = np.asarray(seat.p_world) - np.array([0.0, 0.0, p.entry_depth if p.up_hole else 0.0])
@@ -208,9 +217,26 @@ class Route(SkillBehaviour):
         yield gripper.move(OPEN_WIDTH + 0.014, 0.05, 20.0)
         yield from retreat(arm, p.approach_height, p.speed)
         yield gripper.move(0.0, 0.05, 20.0)
-        yield from push_into_clip(arm, seat, p.push_side * p.push_offset, p.push_depth, speed=p.speed, push_speed=p.push_speed,
+        yield from push_into_clip(self, arm, seat, p.push_side * p.push_offset, p.push_depth, speed=p.speed, push_speed=p.push_speed,
                                   approach_height=p.approach_height)
         return None
+
+
+def clamp_overshoot(cell: Cell, clip: str, overshoot: float) -> float:
+    """How far past ``clip`` R may clamp its wires: ``overshoot``, or less where another clip stands on the line
+    ahead, so that the fingers, brought down to the clip's height by the circular entry, stay CLIP_CLEARANCE clear
+    of it (a clip the route does not enter, or the next one, may stand a few centimetres on)."""
+    seat = cell.clip_pose(clip)
+    axis, centre = seat.rotation()[:, 0], np.asarray(seat.p_world)
+    limit = overshoot
+    for name in cell.clips:
+        if name == clip:
+            continue
+        rel = np.asarray(cell.clip_pose(name).p_world) - centre
+        along = float(np.dot(rel[:2], axis[:2]))
+        if along > 0 and float(np.linalg.norm(rel[:2] - along * axis[:2])) < LINE_WIDTH:
+            limit = min(limit, along - CLIP_HALF_LENGTH - FINGER_HALF_REACH - CLIP_CLEARANCE)
+    return max(limit, CLIP_HALF_LENGTH + FINGER_HALF_REACH)
 
 
 def check_bundle(cell: Cell, clip: str, anchor: np.ndarray) -> Bundle:

@@ -1,7 +1,8 @@
 # The whole three-branch harness of thesis §3.4 (MO6, LU11, LU10) on the
 # default cell, with recovery (lib/harness_ops.yaml). Per branch: place the
 # connector (PC; on a failed insertion, a search around the nominal pose),
-# route its wires through the clips in a line from its holder (R; on wires
+# route its wires through every clip on the line from its holder (LU11's
+# four, as Fig. 3.14's push-down has them; R on wires
 # that slipped out or a clip that does not hold them, route again from the
 # first clip the ToF finds empty), push them home (PD),
 # and tape them before the first clip while the gripper holds them (G, T).
@@ -18,7 +19,7 @@ tree:
       with: {connector: MO6, threshold: 0.30, clips: [clip1, clip6, clip7], sides: [-1, -1, -1], wires: 4, tape_at: clip1}
     - use: assemble_branch
       name: Branch LU11
-      with: {connector: LU11, threshold: 0.20, clips: [clip2, clip3, clip5], sides: [-1, -1, -1], wires: 3, tape_at: clip2}
+      with: {connector: LU11, threshold: 0.20, clips: [clip2, clip3, clip4, clip5], sides: [-1, -1, -1, -1], wires: 3, tape_at: clip2}
     - use: assemble_branch
       name: Branch LU10
       with: {connector: LU10, threshold: 0.25, clips: [clip8, clip9], sides: [-1, -1], wires: 2, tape_at: clip8}

@@ -17,10 +17,29 @@ import pytest
 import tactree
 from tactree.backend import TOF_HEIGHT
 from tactree.sim.cell_description import DEFAULT_CELL, load_cell
-from tactree.skills.route import CHECK_BEFORE, RETAINED_BAND, check_bundle, retention_failure, taut_arc
+from tactree.skills.route import (
+    CHECK_BEFORE,
+    CLIP_CLEARANCE,
+    CLIP_HALF_LENGTH,
+    FINGER_HALF_REACH,
+    RETAINED_BAND,
+    check_bundle,
+    clamp_overshoot,
+    retention_failure,
+    taut_arc,
+)
 from tactree.skills.wire_grasp import Sweep
 from tactree.trees.diagnostics import Diagnostics
 from tactree.trees.runner import run_tree
+
+WIRES_ONLY = """\
+wire_stiffness: 0.2
+wire_friction: 0.2
+proximity_noise: 1.0mm
+proximity_dropout: 0.02
+ft_noise: 0.2
+"""
+"""The faults of bench/routing.py: the wires' stiffness and friction and the sensors' noise vary, the poses are exact."""
 
 PLACE_AND_ROUTE = """\
 tactree: 1
@@ -43,6 +62,22 @@ tree:
       resume: true
 """
 
+ROUTE_LINE = """\
+tactree: 1
+name: route-lu11-line
+tree:
+  sequence:
+    - skill: place_connector
+      name: Place LU11
+      connector: LU11
+      indicator_threshold: 0.20
+    - skill: route
+      name: Route LU11
+      pick_from: LU11
+      clips: [clip2, clip3, clip4, clip5]
+      up_hole: true
+"""
+
 ROUTE_ONLY = """\
 tactree: 1
 name: route-unplaced
@@ -54,20 +89,26 @@ tree:
 """
 
 
-def _run(tmp_path: Path, text: str):
-    """Run ``text`` on the nominal sim (seed 1); the result, the world and the compiled tree."""
-    from tactree.sim.backend import SimBackend
+def _run(tmp_path: Path, text: str, faults: str | None = None):
+    """Run ``text`` on the sim, seed 1, nominal or under ``faults`` (a faults file's text); the result, the world, the
+    compiled tree and the wires each clip retained before the run (the ground truth of :meth:`GroundTruth.audit`)."""
+    from tactree.backends import create_backend
 
     path = tmp_path / "spec.yaml"
     path.write_text(textwrap.dedent(text), encoding="utf-8")
     spec = tactree.load(path)
-    world = SimBackend(spec.cell, seed=1)
+    block = None
+    if faults is not None:
+        (tmp_path / "faults.yaml").write_text(faults, encoding="utf-8")
+        block = tactree.load_faults(tmp_path / "faults.yaml")
+    world = create_backend("sim", spec, 1, block)
     root = tactree.compile(spec, world)
+    before = world.truth.audit()["clips"]
     try:
         result = run_tree(root, world, seed=1)
     finally:
         world.close()
-    return result, world, root
+    return result, world, root, before
 
 
 def test_taut_arc_keeps_the_wire_length_and_ends_on_the_line_through_the_target() -> None:
@@ -129,10 +170,19 @@ def test_check_bundle_lies_on_the_line_from_the_anchor_into_the_channel() -> Non
     assert bundle.top == pytest.approx(bundle.bottom + 2 * cell.wire.radius)
 
 
+def test_clamp_overshoot_keeps_the_fingers_clear_of_the_next_clip_on_the_line() -> None:
+    """clip4 stands 4 cm past clip3 on its line: clamped 3 cm past clip3, the fingers (6 mm along the wires each side)
+    would come down on it; clip2 has clip3 8 cm on, and clip5 is the last on its line."""
+    cell = load_cell(DEFAULT_CELL, Diagnostics())
+    assert clamp_overshoot(cell, "clip3", 0.03) == pytest.approx(0.04 - CLIP_HALF_LENGTH - FINGER_HALF_REACH - CLIP_CLEARANCE)
+    assert clamp_overshoot(cell, "clip2", 0.03) == 0.03
+    assert clamp_overshoot(cell, "clip5", 0.03) == 0.03
+
+
 def test_route_pushes_the_wires_into_the_first_clip_and_a_resumed_route_sees_them_there(tmp_path: Path) -> None:
     """R succeeds only once its ToF check found the wires on the line into clip2; a second R with ``resume`` makes
     that check again and has nothing left to route."""
-    result, world, root = _run(tmp_path, PLACE_AND_ROUTE)
+    result, world, root, _ = _run(tmp_path, PLACE_AND_ROUTE)
     assert result.status == "SUCCESS", result.failure
     assert world.truth.connector_locked("LU11")
     assert len(world.truth.wires_in_clip("clip2")) >= 2, world.truth.wires_in_clip("clip2")
@@ -141,12 +191,24 @@ def test_route_pushes_the_wires_into_the_first_clip_and_a_resumed_route_sees_the
     assert result.commands_left_after_halt == 0
 
 
+def test_route_lays_the_wires_in_every_clip_of_the_line(tmp_path: Path) -> None:
+    """The whole LU11 line, four clips 4–8 cm apart, with the wires' stiffness and friction drawn as bench/routing.py
+    draws them: R succeeds and every clip retains all three wires. R does not succeed on every draw (the bench measures
+    how often; on the nominal wires it fails clip3's check), and this is one where it does, kept as a check that a
+    change does not break the route that works."""
+    result, world, _, _ = _run(tmp_path, ROUTE_LINE, WIRES_ONLY)
+    assert result.status == "SUCCESS", result.failure
+    held = {clip: sorted(world.truth.wires_in_clip(clip)) for clip in ("clip2", "clip3", "clip4", "clip5")}
+    assert all(wires == ["LU11/wire0", "LU11/wire1", "LU11/wire2"] for wires in held.values()), held
+
+
 def test_route_without_wires_at_the_anchor_fails_with_what_its_sensors_saw(tmp_path: Path) -> None:
     """The branch still hangs in the warehouse: the sweep past the empty holder finds no wire, or the fingers clamp on
-    nothing past the clip; either way R fails at its node and says which."""
-    result, world, _ = _run(tmp_path, ROUTE_ONLY)
+    nothing past the clip; either way R fails at its node, says which, and has put no wire into the clip (a tail
+    that settled from the warehouse across clip2 may lie in it from the start)."""
+    result, world, _, before = _run(tmp_path, ROUTE_ONLY)
     assert result.status == "FAILURE"
     assert result.failure is not None and result.failure.node == "Route LU11"
     assert result.failure.reason.startswith(("no wire between the fingers: proximity", "no wire in the fingers at clip2: clamp closed")), \
         result.failure.reason
-    assert world.truth.wires_in_clip("clip2") == []
+    assert set(world.truth.wires_in_clip("clip2")) <= set(before["clip2"])
