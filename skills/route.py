@@ -8,7 +8,10 @@ before it (the *anchor*), the gripper:
 2. makes the two linear moves of Fig. 3.9 — to a pre-position shifted by
    ``offset`` (clip frame) and on past the clip by ``overshoot`` with the
    fingertips ``carry`` above its channel — while the wires slide through
-   the fingers, so the length between anchor and gripper pays out;
+   the fingers, so the length between anchor and gripper pays out; where
+   another clip stands on the line less than that past this one, the
+   fingers stop short of it (:func:`clamp_overshoot`), since the circular
+   entry brings them down to the clips' height;
 3. clamps them and makes the circular motion that keeps them taut while it
    lowers them into the clip's V-shaped mouth: a circle about the anchor, so
    the wire's length stays the same, aimed at the channel's centre or, with
@@ -19,7 +22,8 @@ before it (the *anchor*), the gripper:
    mean the wires slipped out on the way (the thesis's "wire slip during
    routing", §3.4.2), and the skill fails there, naming the clip;
 5. lets go, and pushes the wires through the clip's neck with the closed
-   fingertips ``push_offset`` before the clip (or past it, ``push_side``), as PD does
+   fingertips ``push_offset`` before the clip (or past it, ``push_side``), as PD does,
+   to ``push_depth`` or until the wrist feels PUSH_FORCE
    (:mod:`tactree.skills.clip_push`);
 6. checks the clip holds them, with the ToF: a sweep ``CHECK_BEFORE``
    before the clip must see them on the line from the anchor into its
