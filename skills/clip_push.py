@@ -3,10 +3,11 @@
 The fingertips press the wires down a little way along the channel from
 the clip; the bend this makes pulls the wires over the clip through its
 neck, past the retention tab. The press stops early at PUSH_FORCE: between
-two clips that already hold the wires, pressing on only stretches them. The tool is turned a quarter turn from the
-clip's frame for it, so the slit between the closed fingertips runs across
-the wires: along them, a wire wedges into the slit, the fingers close on
-it, and the retreat lifts it back out of the clip.
+two clips that already hold the wires, pressing on only stretches them.
+The tool is turned a quarter turn from the clip's frame for it, so the slit
+between the closed fingertips runs across the wires: along them, a wire
+wedges into the slit, the fingers close on it, and the retreat lifts it
+back out of the clip.
 """
 
 from __future__ import annotations

@@ -1,8 +1,8 @@
 """PD — push wires down into their clips, from the given side of each clip (§3.3.7).
 
 The closed fingertips press the wires ``side_offset`` before (−1) or past (+1)
-each clip, along its channel, down to ``depth`` under the channel's centre
-(:mod:`tactree.skills.clip_push`).
+each clip, along its channel, down to ``depth`` under the channel's centre or
+until the wrist feels PUSH_FORCE (:mod:`tactree.skills.clip_push`).
 """
 
 from __future__ import annotations
