@@ -1,9 +1,10 @@
 """How often R routes a placed branch's wires into its clips on the sim, clip by clip (§3.3.7, §3.4.2).
 
 For each seed it places the branch's connector (PC with its pull test) and
-runs ``route`` through the branch's clips, under a faults file (default: the
-wires' stiffness and friction and the sensors' noise vary, poses exact, so
-PC latches and what is measured is the routing). It records what R said
+runs ``route`` through the branch's clips, under a faults file (default:
+``task_specs/faults/wires_only.yaml``, the wires' stiffness and friction and
+the sensors' noise vary, poses exact, so PC latches and what is measured is
+the routing). It records what R said
 (success, or the node's reason) and the simulator's ground truth: is the
 connector locked, and how many of the branch's wires each clip retains. R
 cannot see the last; the table puts it beside the verdict.
@@ -39,31 +40,22 @@ tree:
       up_hole: true
 """
 
-WIRES_ONLY = """\
-wire_stiffness: 0.2
-wire_friction: 0.2
-proximity_noise: 1.0mm
-proximity_dropout: 0.02
-ft_noise: 0.2
-"""
+WIRES_ONLY = ROOT / "task_specs" / "faults" / "wires_only.yaml"
 
 
-def one(args: tuple[str, list[str], int, str]) -> dict:
+def one(args: tuple[str, list[str], int, Path]) -> dict:
     """Run PC + R for one seed in this process; what R said and the truth."""
     import tactree
     from tactree.backends import create_backend
 
     branch, clips, seed, faults = args
     path = ROOT / "task_specs" / f"_bench_route_{branch}_{seed}.yaml"
-    faults_path = path.with_suffix(".faults.yaml")
     path.write_text(SPEC.format(branch=branch, clips=", ".join(clips)), encoding="utf-8")
-    faults_path.write_text(faults, encoding="utf-8")
     try:
         spec = tactree.load(path)
-        world = create_backend("sim", spec, seed, tactree.load_faults(faults_path))
+        world = create_backend("sim", spec, seed, tactree.load_faults(faults))
     finally:
         path.unlink()
-        faults_path.unlink()
     start = time.perf_counter()
     result = tactree.run(spec, backend=world, seed=seed)
     wires = {c: len([w for w in world.truth.wires_in_clip(c) if w.startswith(f"{branch}/")]) for c in clips}
@@ -81,7 +73,7 @@ def main() -> None:
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--json", type=Path)
     a = ap.parse_args()
-    faults = a.faults.read_text(encoding="utf-8") if a.faults else WIRES_ONLY
+    faults = a.faults or WIRES_ONLY
     start = time.perf_counter()
     with ProcessPoolExecutor(a.workers) as pool:
         runs = list(pool.map(one, [(a.branch, a.clips, s, faults) for s in a.seeds]))

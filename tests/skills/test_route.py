@@ -32,13 +32,9 @@ from tactree.skills.wire_grasp import Sweep
 from tactree.trees.diagnostics import Diagnostics
 from tactree.trees.runner import run_tree
 
-WIRES_ONLY = """\
-wire_stiffness: 0.2
-wire_friction: 0.2
-proximity_noise: 1.0mm
-proximity_dropout: 0.02
-ft_noise: 0.2
-"""
+from ..conftest import TASK_SPECS
+
+WIRES_ONLY = TASK_SPECS / "faults" / "wires_only.yaml"
 """The faults of bench/routing.py: the wires' stiffness and friction and the sensors' noise vary, the poses are exact."""
 
 PLACE_AND_ROUTE = """\
@@ -89,19 +85,15 @@ tree:
 """
 
 
-def _run(tmp_path: Path, text: str, faults: str | None = None):
-    """Run ``text`` on the sim, seed 1, nominal or under ``faults`` (a faults file's text); the result, the world, the
+def _run(tmp_path: Path, text: str, faults: Path | None = None):
+    """Run ``text`` on the sim, seed 1, nominal or under the faults file ``faults``; the result, the world, the
     compiled tree and the wires each clip retained before the run (the ground truth of :meth:`GroundTruth.audit`)."""
     from tactree.backends import create_backend
 
     path = tmp_path / "spec.yaml"
     path.write_text(textwrap.dedent(text), encoding="utf-8")
     spec = tactree.load(path)
-    block = None
-    if faults is not None:
-        (tmp_path / "faults.yaml").write_text(faults, encoding="utf-8")
-        block = tactree.load_faults(tmp_path / "faults.yaml")
-    world = create_backend("sim", spec, 1, block)
+    world = create_backend("sim", spec, 1, tactree.load_faults(faults) if faults is not None else None)
     root = tactree.compile(spec, world)
     before = world.truth.audit()["clips"]
     try:
