@@ -7,9 +7,11 @@ subtrees:
   # rose on a tab edge and the pull test lifts the housing freely), search for
   # the seat around the nominal pose with the connector still in hand.
   # `compliance` (mm of sideways give per newton of side force while pushing;
-  # 0: a stiff arm, as the thesis's) lets a chamfer guide the housing in.
+  # 0: a stiff arm, as the thesis's) lets a chamfer guide the housing in;
+  # `wire_lead` is how far past the holder, on its wires' side, the carried
+  # branch comes in from, so more of its wires trail out straight.
   place_with_recovery:
-    params: {connector: null, threshold: 0.20, compliance: 0}
+    params: {connector: null, threshold: 0.20, compliance: 0, wire_lead: 0.1}
     selector:
       - skill: place_connector
         name: Insert ${connector}
@@ -17,6 +19,7 @@ subtrees:
         vel_max: -0.01
         indicator_threshold: ${threshold}
         compliance: ${compliance}
+        wire_lead: ${wire_lead}
         timeout: 40s
       - skill: insert_connector
         name: Search seat of ${connector}
@@ -36,9 +39,10 @@ subtrees:
   # clip in turn and routes again from the first that does not hold the
   # wires, taking them at the last that does (or at the connector). PD then
   # pushes them home once more, so a wire that sits in a clip's neck instead
-  # of under its tab is pressed in.
+  # of under its tab is pressed in. `push_side`: R pushes the wires in
+  # before each clip (-1) or past it (+1).
   route_branch:
-    params: [pick_from, clips, sides]
+    params: {pick_from: null, clips: null, sides: null, push_side: -1}
     sequence:
       - selector:
           - skill: route
@@ -47,6 +51,7 @@ subtrees:
             clips: ${clips}
             up_hole: true
             proximity: true
+            push_side: ${push_side}
             timeout: 150s
           - skill: route
             name: Re-route ${pick_from} wires
@@ -54,6 +59,7 @@ subtrees:
             clips: ${clips}
             up_hole: true
             proximity: true
+            push_side: ${push_side}
             resume: true
             recovery: true
             retry: 2
@@ -85,11 +91,11 @@ subtrees:
 
   # One branch of the harness end to end: place, route, push home, tape.
   assemble_branch:
-    params: [connector, threshold, clips, sides, wires, tape_at]
+    params: {connector: null, threshold: null, clips: null, sides: null, wires: null, tape_at: null, wire_lead: 0.1, push_side: -1}
     sequence:
       - use: place_with_recovery
-        with: {connector: "${connector}", threshold: "${threshold}"}
+        with: {connector: "${connector}", threshold: "${threshold}", wire_lead: "${wire_lead}"}
       - use: route_branch
-        with: {pick_from: "${connector}", clips: "${clips}", sides: "${sides}"}
+        with: {pick_from: "${connector}", clips: "${clips}", sides: "${sides}", push_side: "${push_side}"}
       - use: tape_branch
         with: {pick_from: "${connector}", wires: "${wires}", clip: "${tape_at}"}
