@@ -229,7 +229,8 @@ class Route(SkillBehaviour):
 def clamp_overshoot(cell: Cell, clip: str, overshoot: float) -> float:
     """How far past ``clip`` R may clamp its wires: ``overshoot``, or less where another clip stands on the line
     ahead, so that the fingers, brought down to the clip's height by the circular entry, stay CLIP_CLEARANCE clear
-    of it (a clip the route does not enter, or the next one, may stand a few centimetres on)."""
+    of it (a clip the route does not enter, or the next one, may stand a few centimetres on); never so little that
+    the fingers would come down on ``clip`` itself."""
     seat = cell.clip_pose(clip)
     axis, centre = seat.rotation()[:, 0], np.asarray(seat.p_world)
     limit = overshoot

@@ -1,10 +1,10 @@
 # The whole three-branch harness of thesis §3.4 (MO6, LU11, LU10) on the
 # default cell, with recovery (lib/harness_ops.yaml). Per branch: place the
 # connector (PC; on a failed insertion, a search around the nominal pose),
-# route its wires through every clip on the line from its holder (LU11's
-# four, as Fig. 3.14's push-down has them; R on wires
-# that slipped out or a clip that does not hold them, route again from the
-# first clip the ToF finds empty), push them home (PD),
+# route its wires through every clip on the line from its holder (R; LU11's
+# four, clip4 too, as Fig. 3.14's push-down has them; on wires that slipped
+# out or a clip that does not hold them, route again from the first clip the
+# ToF finds empty), push them home (PD),
 # and tape them before the first clip while the gripper holds them (G, T).
 # Tactile thresholds per connector as in §3.4.1. MO6 and LU10 come in 25 cm
 # past their holders (wire_lead), and R pushes LU10's wires in past each clip:
