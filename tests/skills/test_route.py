@@ -37,9 +37,9 @@ from ..conftest import TASK_SPECS
 WIRES_ONLY = TASK_SPECS / "faults" / "wires_only.yaml"
 """The faults of bench/routing.py: the wires' stiffness and friction and the sensors' noise vary, the poses are exact."""
 
-PLACE_AND_ROUTE = """\
+PLACE_THEN_ROUTE = """\
 tactree: 1
-name: route-lu11
+name: {name}
 tree:
   sequence:
     - skill: place_connector
@@ -49,8 +49,12 @@ tree:
     - skill: route
       name: Route LU11
       pick_from: LU11
-      clips: [clip2]
+      clips: [{clips}]
       up_hole: true
+"""
+"""PC then R of LU11 through ``clips``; ``name`` names the spec."""
+
+PLACE_AND_ROUTE = PLACE_THEN_ROUTE.format(name="route-lu11", clips="clip2") + """\
     - skill: route
       name: Resume LU11
       pick_from: LU11
@@ -58,21 +62,7 @@ tree:
       resume: true
 """
 
-ROUTE_LINE = """\
-tactree: 1
-name: route-lu11-line
-tree:
-  sequence:
-    - skill: place_connector
-      name: Place LU11
-      connector: LU11
-      indicator_threshold: 0.20
-    - skill: route
-      name: Route LU11
-      pick_from: LU11
-      clips: [clip2, clip3, clip4, clip5]
-      up_hole: true
-"""
+ROUTE_LINE = PLACE_THEN_ROUTE.format(name="route-lu11-line", clips="clip2, clip3, clip4, clip5")
 
 ROUTE_ONLY = """\
 tactree: 1
