@@ -16,6 +16,7 @@ BUILTIN_SKILL_MODULES = (
     "tape",
     "move_to",
     "gripper",
+    "release",
     "wait",
 )
 

@@ -37,7 +37,10 @@ subtrees:
   # with the fingertip ToF just before the clip, that the clip holds them; it
   # fails there. The re-route (`resume`, up to three tries) then checks each
   # clip in turn and routes again from the first that does not hold the
-  # wires, taking them at the last that does (or at the connector). PD then
+  # wires, taking them at the last that does (or at the connector); each try
+  # first lets go of the wires and lifts clear, since a snag stops R with
+  # them clamped and taut, and the fresh force guard would see that tension
+  # on the retry's first tick. PD then
   # pushes them home once more, so a wire that sits in a clip's neck instead
   # of under its tab is pressed in. `push_side`: R pushes the wires in
   # before each clip (-1) or past it (+1).
@@ -53,17 +56,21 @@ subtrees:
             proximity: true
             push_side: ${push_side}
             timeout: 150s
-          - skill: route
+          - sequence:
+              - skill: release
+                name: Let go of ${pick_from} wires
+              - skill: route
+                name: Route ${pick_from} wires again
+                pick_from: ${pick_from}
+                clips: ${clips}
+                up_hole: true
+                proximity: true
+                push_side: ${push_side}
+                resume: true
+                timeout: 150s
             name: Re-route ${pick_from} wires
-            pick_from: ${pick_from}
-            clips: ${clips}
-            up_hole: true
-            proximity: true
-            push_side: ${push_side}
-            resume: true
             recovery: true
             retry: 2
-            timeout: 150s
       - skill: push_down
         name: Push ${pick_from} wires down
         clips: ${clips}

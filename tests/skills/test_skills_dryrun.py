@@ -65,6 +65,7 @@ SUCCESS_CASES = {
     "tape": (params(clips="[clip2]", x_offset="[-0.03]", z_offset="[0]", rotation="[-10.0]"), r"taped at clip2 \(rotation -10°\)"),
     "move_to": (params(clip="clip3", offset="[0.0, 0.0, 0.05]"), r"at \(-0\.14, 0\.0, 0\.07\)"),
     "gripper": (params(width="30mm"), r"width 30\.0 mm"),
+    "release": (params(lift="0.04"), r"let go at 30\.0 mm, lifted 40 mm"),
     "wait": (params(duration="0.5s"), r"waited 0\.5 s"),
 }
 
