@@ -20,7 +20,10 @@ before it (the *anchor*), the gripper:
    Fig. 3.10 (``lateral``);
 4. checks the clamp closed on wires: fingers that shut to less than a wire
    mean the wires slipped out on the way (the thesis's "wire slip during
-   routing", §3.4.2), and the skill fails there, naming the clip;
+   routing", §3.4.2). Without ``proximity`` the skill fails there, naming
+   the clip; with it, the slip may have come at the end of the circle with
+   the wires already in the clip's mouth, so R goes on, and the check of
+   step 6 decides (its reason then names the slip too);
 5. lets go, and pushes the wires through the clip's neck with the closed
    fingertips ``push_offset`` before the clip (or past it, ``push_side``), as PD does,
    to ``push_depth`` or until the wrist feels PUSH_FORCE
@@ -167,17 +170,23 @@ class Route(SkillBehaviour):
                 todo.pop(0)
             if not todo:
                 return f"{p.pick_from}'s wires already in {', '.join(p.clips)}"
+        slipped: list[str] = []
         for clip in todo:
             seat = cell.clip_pose(clip)
             yield from take_wires(self, arm, gripper, bundle.facing(seat), proximity=p.proximity, max_distance=p.max_distance,
                                   speed=p.speed, approach_height=p.approach_height)
-            yield from self._enter(seat, anchor, clip)
+            slip = yield from self._enter(seat, anchor, clip)
+            if slip is not None and not p.proximity:
+                raise SkillFailure(slip)
             if p.proximity:
                 reason = yield from self._look(clip, anchor)
                 if reason is not None:
-                    raise SkillFailure(reason)
+                    raise SkillFailure(reason if slip is None else f"{reason}; {slip}")
+                if slip is not None:
+                    slipped.append(clip)
             bundle, anchor = clip_bundle(cell, clip), np.asarray(seat.p_world)
-        return f"routed {p.pick_from} through {', '.join(p.clips)}"
+        note = f" (the clamp slipped at {', '.join(slipped)}, the clip held them all the same)" if slipped else ""
+        return f"routed {p.pick_from} through {', '.join(p.clips)}{note}"
 
     def _look(self, clip: str, anchor: np.ndarray) -> Program:
         """Sweep the ToF down CHECK_BEFORE before ``clip`` and go back up; returns why the clip does not hold the
@@ -193,7 +202,9 @@ class Route(SkillBehaviour):
 
     def _enter(self, seat: Pose, anchor: np.ndarray, clip: str) -> Program:
         """Slide the wires held in the slide gap over ``seat`` and on past it, clamp them, bring them down into the
-        clip on the circle about ``anchor``, check they are still held, let go and push them through the neck."""
+        clip on the circle about ``anchor``, check they are still held, let go and push them through the neck.
+        Returns why the clamp found no wire there (the slip), or ``None``; without ``proximity`` a slip ends it
+        before the push, since no clip check follows."""
         p = self.params
         cell = self.ctx.cell
         arm, gripper = self.ctx.backend.arms[p.arm], self.ctx.backend.grippers[p.arm]
@@ -215,15 +226,18 @@ class Route(SkillBehaviour):
         if any(p.lateral):
             step = seat.rotation() @ (np.asarray(p.lateral, dtype=float) * p.lateral_step)
             yield arm.move_to(arm.pose().offset(tuple(step)), p.route_speed)
+        slip = None
         if gripper.width() < MIN_CLAMPED:
-            raise SkillFailure(f"no wire in the fingers at {clip}: clamp closed to {gripper.width() * 1e3:.1f} mm "
-                               f"< {MIN_CLAMPED * 1e3:.1f} mm (the wires slipped out on the way)")
+            slip = (f"no wire in the fingers at {clip}: clamp closed to {gripper.width() * 1e3:.1f} mm "
+                    f"< {MIN_CLAMPED * 1e3:.1f} mm (the wires slipped out on the way)")
+            if not p.proximity:
+                return slip
         yield gripper.move(OPEN_WIDTH + 0.014, 0.05, 20.0)
         yield from retreat(arm, p.approach_height, p.speed)
         yield gripper.move(0.0, 0.05, 20.0)
         yield from push_into_clip(self, arm, seat, p.push_side * p.push_offset, p.push_depth, speed=p.speed, push_speed=p.push_speed,
                                   approach_height=p.approach_height)
-        return None
+        return slip
 
 
 def clamp_overshoot(cell: Cell, clip: str, overshoot: float) -> float:

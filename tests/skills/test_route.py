@@ -186,11 +186,12 @@ def test_route_lays_the_wires_in_every_clip_of_the_line(tmp_path: Path) -> None:
 
 def test_route_without_wires_at_the_anchor_fails_with_what_its_sensors_saw(tmp_path: Path) -> None:
     """The branch still hangs in the warehouse: the sweep past the empty holder finds no wire, or the fingers clamp on
-    nothing past the clip; either way R fails at its node, says which, and has put no wire into the clip (a tail
+    nothing past the clip (and then the clip check finds no wire held); either way R fails at its node, says which, and has put no wire into the clip (a tail
     that settled from the warehouse across clip2 may lie in it from the start)."""
     result, world, _, before = _run(tmp_path, ROUTE_ONLY)
     assert result.status == "FAILURE"
     assert result.failure is not None and result.failure.node == "Route LU11"
-    assert result.failure.reason.startswith(("no wire between the fingers: proximity", "no wire in the fingers at clip2: clamp closed")), \
-        result.failure.reason
+    reason = result.failure.reason
+    assert reason.startswith("no wire between the fingers: proximity") or (
+        reason.startswith("wires not retained by clip2: ") and "; no wire in the fingers at clip2: clamp closed" in reason), reason
     assert set(world.truth.wires_in_clip("clip2")) <= set(before["clip2"])
