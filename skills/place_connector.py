@@ -1,7 +1,8 @@
 """PC — pick a branch from the warehouse and lock its connector in its holder (§3.2.1, §3.4.1).
 
-The connector is grasped at its ``grasp_height`` (cell data), carried above
-its holder and pushed along the holder's insertion axis at ``vel_max`` while
+The connector is grasped at its ``grasp_height`` (cell data), at its
+nominal place or, with ``locate``, where the fingertip ToF finds it hanging
+(:mod:`tactree.skills.connector_locate`), carried above its holder and pushed along the holder's insertion axis at ``vel_max`` while
 the tactile indicator ‖I_c‖ (Eq. 3.1–3.2) is watched. The rest position
 (x_c0, y_c0) of Eq. 3.1 is the centroid of the loaded pad once the connector
 is held and before it touches the holder. Passing ``indicator_threshold``
@@ -23,12 +24,15 @@ from pydantic import Field
 from tactree.backend import Pose
 from tactree.skills.base import Program, SkillBehaviour, skill
 from tactree.skills.common import ArmName, GripForce, MotionParams, approach, retreat, set_gripper
+from tactree.skills.connector_locate import GRASP_OPENING, locate_connector
 from tactree.skills.insertion import RELEASE_GAP, InsertionLimits, insert_at, insertion_frames
 from tactree.trees.refs import BranchName
 from tactree.trees.units import ComplianceMM, Force, Length, LengthMM, Velocity
 
 __all__ = ["PlaceConnector", "PlaceConnectorParams", "PULL_FORCE"]
 
+SLIDE_SPEED = 0.02
+"""Speed of the open fingers sliding on around a located housing to the grasp point [m/s]."""
 PULL_FORCE = 8.0
 """Default tension that proves latching [N]. On the simulated holders latched tabs hold more than 15 N within the
 3 mm pull, while a housing jammed 1–2 mm short of its seat on a tab or a pocket edge gives way at 0.9–1.5 N
@@ -57,6 +61,8 @@ class InsertionParams(MotionParams):
 
 
 class PlaceConnectorParams(InsertionParams):
+    locate: bool = Field(False, description="find the hung housing with the fingertip ToF and grasp it where it is "
+                                            "(false: at its nominal place, as the thesis's PC)")
     wire_lead: Annotated[Length, Field(ge=0, le=0.3, description="how far on the wires' side the carried branch comes in from, so they trail out behind it")] = 0.1
     arm: ArmName = "left"
 
@@ -80,8 +86,15 @@ class PlaceConnector(SkillBehaviour):
         holder = cell.holder_for(p.connector)
         lift = (0.0, 0.0, conn.grasp_height)
 
-        yield from set_gripper(gripper, conn.width + 0.02)
-        yield from approach(arm, branch.warehouse.pose().offset(lift), p.approach_height, p.speed)
+        found = ""
+        if p.locate:
+            grasp, offset = yield from locate_connector(self, arm, gripper, cell, p.connector, speed=p.speed,
+                                                        approach_height=p.approach_height)
+            yield arm.move_to(grasp, SLIDE_SPEED)
+            found = f" (found {offset * 1e3:+.1f} mm off its place)"
+        else:
+            yield from set_gripper(gripper, conn.width + GRASP_OPENING)
+            yield from approach(arm, branch.warehouse.pose().offset(lift), p.approach_height, p.speed)
         yield from set_gripper(gripper, 0.0, force=p.grip_force)
         yield from retreat(arm, p.approach_height, p.speed)
 
@@ -97,4 +110,4 @@ class PlaceConnector(SkillBehaviour):
         seen = yield from insert_at(self, arm, p.arm, start, axis, p.limits(holder.seat_depth, conn.width))
         yield from set_gripper(gripper, 0.04)
         yield from retreat(arm, p.approach_height, p.speed)
-        return f"{p.connector} locked: {seen}"
+        return f"{p.connector}{found} locked: {seen}"

@@ -1,6 +1,7 @@
 # The whole three-branch harness of thesis §3.4 (MO6, LU11, LU10) on the
 # default cell, with recovery (lib/harness_ops.yaml). Per branch: place the
-# connector (PC; on a failed insertion, a search around the nominal pose),
+# connector (PC, grasping it where the fingertip ToF finds it hanging; on a
+# failed insertion, a search around the nominal pose),
 # route its wires through every clip on the line from its holder (R; LU11's
 # four, clip4 too, as Fig. 3.14's push-down has them; on wires that slipped
 # out or a clip that does not hold them, route again from the first clip the

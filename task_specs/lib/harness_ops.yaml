@@ -5,7 +5,10 @@ name: harness-ops
 subtrees:
   # Insert a connector; if it does not latch (the indicator stays low, or it
   # rose on a tab edge and the pull test lifts the housing freely), search for
-  # the seat around the nominal pose with the connector still in hand.
+  # the seat around the nominal pose with the connector still in hand. PC
+  # first finds the hung housing with the fingertip ToF (`locate`): the
+  # fingers centre it across their closing direction but not along their
+  # width, so a branch hung off its place would be inserted off its seat.
   # `compliance` (mm of sideways give per newton of side force while pushing;
   # 0: a stiff arm, as the thesis's) lets a chamfer guide the housing in;
   # `wire_lead` is how far past the holder, on its wires' side, the carried
@@ -20,6 +23,7 @@ subtrees:
         indicator_threshold: ${threshold}
         compliance: ${compliance}
         wire_lead: ${wire_lead}
+        locate: true
         timeout: 40s
       - skill: insert_connector
         name: Search seat of ${connector}
