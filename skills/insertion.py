@@ -14,8 +14,10 @@ floor at once (``LANDING_FORCE`` within ``LANDING_STROKE``). Such a hard
 stop ends the push on the tick it is felt, before the stiff arm squeezes
 the housing up between the fingers. Far short of the seat depth it is a
 landing on the holder and fails. Near the seat it is the floor, or a
-housing jammed on a tab. There, after an indicator rise, a short *pull
-test* lifts the housing by ``pull_test`` while watching the wrist force
+housing jammed on a tab. There, after an indicator rise (at the seat
+depth, an indicator that passed its threshold at all: pressed into its
+floor, a seated housing's indicator can flicker about it, and the pull test
+proves the latch anyway), a short *pull test* lifts the housing by ``pull_test`` while watching the wrist force
 along the axis: latched tabs hold it and the tension grows past
 ``pull_force``; a jammed housing comes up freely. Only a hard stop at the
 seat depth (within ``SEATED_BAND``) lets go of the housing for a moment
@@ -219,11 +221,12 @@ def insert_at(node: SkillBehaviour, arm: Arm, gripper: str, start: Pose, axis: n
             rose = indicator.update(perception.indicator(gripper).value, node.ctx.now())
             push = -float(np.dot(arm.wrench().force, axis))
         press.cancel()
-    if not rose:
+    seated = travel >= limits.seat_depth - SEATED_BAND
+    if not rose and not (seated and indicator.peak >= limits.indicator_threshold):
         raise SkillFailure(f"{indicator.describe()} at a hard stop: push "
                            f"{push:.1f} N after {travel * 1e3:.1f} mm of the {limits.seat_depth * 1e3:.1f} mm to the seat")
     seen = f"indicator {indicator.peak * 1e3:.2f} mm, hard stop at {travel * 1e3:.1f} mm, push {push:.1f} N"
-    if travel >= limits.seat_depth - SEATED_BAND:
+    if seated:
         hand = node.ctx.backend.grippers[gripper]
         yield from set_gripper(hand, limits.release_width, force=limits.grip_force)
         yield node.sleep(SETTLE)

@@ -13,7 +13,11 @@ from pathlib import Path
 import numpy as np
 
 import tactree
+from tactree.backends import create_backend
 from tactree.skills.insert_connector import search_offsets
+from tactree.trees.runner import run_tree
+
+from ..conftest import TASK_SPECS
 
 PLACE = """\
 tactree: 1
@@ -134,3 +138,35 @@ def test_the_search_recovery_latches_a_connector_whose_holder_moved(tmp_path: Pa
     assert result.recoveries == {"selector › guards Search LU11 › Search LU11": {"ran": True, "succeeded": True}}
     assert locked
     assert result.commands_left_after_halt == 0
+
+
+PLACE_LU10 = """\
+tactree: 1
+name: place-lu10
+tree:
+  skill: place_connector
+  name: Place LU10
+  connector: LU10
+  indicator_threshold: 0.25
+  wire_lead: 0.25
+  locate: true
+"""
+
+
+def test_a_seated_housing_whose_indicator_flickers_about_its_threshold_is_pull_tested(tmp_path: Path) -> None:
+    """Thesis-cell faults, seed 102: LU10 bottoms past its seat depth, pressed at 25 N, its indicator over 0.25 mm
+    only in flickers shorter than the debounce. At the seat depth that is enough to go on to the pull test, which
+    finds it latched (before, PC failed a connector the ground truth had locked)."""
+    path = tmp_path / "spec.yaml"
+    path.write_text(PLACE_LU10, encoding="utf-8")
+    spec = tactree.load(path)
+    world = create_backend("sim", spec, 102, tactree.load_faults(TASK_SPECS / "faults" / "thesis_cell.yaml"))
+    root = tactree.compile(spec, world)
+    try:
+        result = run_tree(root, world, seed=102)
+        locked = world.truth.connector_locked("LU10")
+    finally:
+        world.close()
+    assert result.status == "SUCCESS", result.failure
+    assert locked
+    assert "let go at the seat, latched: pull test" in root.feedback_message, root.feedback_message
