@@ -2,8 +2,9 @@
 
 The connector is grasped at its ``grasp_height`` (cell data), at its
 nominal place or, with ``locate``, where the fingertip ToF finds it hanging
-(:mod:`tactree.skills.connector_locate`), carried above its holder and pushed along the holder's insertion axis at ``vel_max`` while
-the tactile indicator ‖I_c‖ (Eq. 3.1–3.2) is watched. The rest position
+(:mod:`tactree.skills.connector_locate`), carried above its holder and
+pushed along the holder's insertion axis at ``vel_max`` while the tactile
+indicator ‖I_c‖ (Eq. 3.1–3.2) is watched. The rest position
 (x_c0, y_c0) of Eq. 3.1 is the centroid of the loaded pad once the connector
 is held and before it touches the holder. Passing ``indicator_threshold``
 means the snap-fit tabs gave way and the connector bottomed in its seat
