@@ -17,8 +17,8 @@ landing on the holder and fails. Near the seat it is the floor, or a
 housing jammed on a tab. There, after an indicator rise (at the seat
 depth, an indicator that passed its threshold at all: pressed into its
 floor, a seated housing's indicator can flicker about it, and the pull test
-proves the latch anyway), a short *pull test* lifts the housing by ``pull_test`` while watching the wrist force
-along the axis: latched tabs hold it and the tension grows past
+proves the latch anyway), a short *pull test* lifts the housing by
+``pull_test`` while watching the wrist force along the axis: latched tabs hold it and the tension grows past
 ``pull_force``; a jammed housing comes up freely. Only a hard stop at the
 seat depth (within ``SEATED_BAND``) lets go of the housing for a moment
 before the pull test: held by the stiff arm, a latch plate left on the tab
