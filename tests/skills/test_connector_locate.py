@@ -15,16 +15,10 @@ import tactree
 from tactree.skills.connector_locate import LOCATE_LEAD, MAX_OFFSET, face_distance
 from tactree.trees.runner import run_tree
 
-PLACE = """\
-tactree: 1
-name: place-lu11
-tree:
-  skill: place_connector
-  name: Place LU11
-  connector: LU11
-  indicator_threshold: 0.20
-  locate: {locate}
-"""
+from .test_insert_connector import PLACE
+
+PLACE_LOCATED = PLACE + "  locate: {locate}\n"
+"""test_insert_connector's PC of LU11, with ``locate`` set."""
 
 
 def _run(tmp_path: Path, locate: bool, shift_mm: float):
@@ -34,7 +28,7 @@ def _run(tmp_path: Path, locate: bool, shift_mm: float):
     from tactree.sim.faults import SimFaults
 
     path = tmp_path / "spec.yaml"
-    path.write_text(textwrap.dedent(PLACE.format(locate=str(locate).lower())), encoding="utf-8")
+    path.write_text(textwrap.dedent(PLACE_LOCATED.format(locate=str(locate).lower())), encoding="utf-8")
     spec = tactree.load(path)
     world = SimBackend(spec.cell, SimFaults(shift={"LU11": [shift_mm, 0.0, 0.0]}), seed=1)
     root = tactree.compile(spec, world)
