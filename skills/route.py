@@ -30,7 +30,8 @@ before it (the *anchor*), the gripper:
    (:mod:`tactree.skills.clip_push`);
 6. checks the clip holds them, with the ToF: a sweep ``CHECK_BEFORE``
    before the clip must see them on the line from the anchor into its
-   channel; wires higher ride over the clip, lower ones missed it, and the
+   channel, allowing for the sag of a long span (SAG_PER_SPAN); wires
+   higher ride over the clip, lower ones missed it, and the
    skill fails naming the clip and the heights seen
    (:func:`retention_failure`).
 
@@ -103,6 +104,11 @@ RETAINED_BAND = 0.003
 """How far above or below the line from the anchor into a clip's channel the wires seen CHECK_BEFORE before it may
 lie and still count as held [m]; a wire riding over the clip's top (9 mm over the channel) or lying on the board
 (18 mm under it) is well outside."""
+SAG_PER_SPAN = 0.02
+"""How much further under that line held wires may lie, per metre of span from the anchor to the clip [m/m]. A slack
+wire sags between its supports, and CHECK_BEFORE from one end its drop grows with the span (a parabola whose sag is
+set by the wire's weight against its tension); on the cell, held wires 17 cm from the connector lay 4–6 mm under
+the line, while wires that missed a clip 4 cm from the one before lay 5–6 mm under it."""
 
 
 class RouteParams(MotionParams):
@@ -198,7 +204,8 @@ class Route(SkillBehaviour):
         sweep = yield from sweep_for_wires(self, arm, self.ctx.backend.grippers[p.arm], bundle, max_distance=p.max_distance,
                                            speed=p.speed, approach_height=p.approach_height)
         yield from retreat(arm, p.approach_height, p.speed)
-        return retention_failure(cell, clip, sweep, p.max_distance, bundle.bottom)
+        span = float(np.linalg.norm((anchor - np.asarray(cell.clip_pose(clip).p_world))[:2]))
+        return retention_failure(cell, clip, sweep, p.max_distance, bundle.bottom, sag=SAG_PER_SPAN * span)
 
     def _enter(self, seat: Pose, anchor: np.ndarray, clip: str) -> Program:
         """Slide the wires held in the slide gap over ``seat`` and on past it, clamp them, bring them down into the
@@ -269,18 +276,22 @@ def check_bundle(cell: Cell, clip: str, anchor: np.ndarray) -> Bundle:
     return Bundle(at, z + 2 * cell.wire.radius, z, board_floor(cell))
 
 
-def retention_failure(cell: Cell, clip: str, sweep: Sweep, max_distance: float, expected: float) -> str | None:
+def retention_failure(cell: Cell, clip: str, sweep: Sweep, max_distance: float, expected: float,
+                      sag: float = 0.0) -> str | None:
     """Why the wires a ToF sweep saw CHECK_BEFORE before ``clip`` are not held by it, or ``None`` when they are.
 
     There a held wire runs straight from its anchor into the channel, at ``expected`` (the lowest layer's centre)
-    up to one more layer (± RETAINED_BAND); a wire riding over the clip shows higher, one that missed it lower, and
-    none at all means none is there. Only the outermost wires' heights are seen, not how many there are."""
+    up to one more layer (± RETAINED_BAND), or up to ``sag`` lower still where a long slack span hangs
+    (SAG_PER_SPAN); a wire riding over the clip shows higher, one that missed it lower, and none at all means none
+    is there. Only the outermost wires' heights are seen, not how many there are."""
     where = f"{CHECK_BEFORE * 1e3:.0f} mm before it"
     if sweep.lowest is None:
         return f"wires not retained by {clip}: no wire {where}: {sweep.nothing_seen(max_distance)}"
     low, high = sweep.wire_centres(cell.wire.radius)
     top = expected + 2 * cell.wire.radius
-    if low < expected - RETAINED_BAND or high > top + RETAINED_BAND:
+    if low < expected - RETAINED_BAND - sag or high > top + RETAINED_BAND:
+        band = (f"+{RETAINED_BAND * 1e3:.0f}/−{(RETAINED_BAND + sag) * 1e3:.1f} mm" if sag > 0
+                else f"± {RETAINED_BAND * 1e3:.0f} mm")
         return (f"wires not retained by {clip}: proximity saw wire centres at {low * 1e3:.1f}…{high * 1e3:.1f} mm "
-                f"{where}; held, they lie at {expected * 1e3:.1f}…{top * 1e3:.1f} mm (± {RETAINED_BAND * 1e3:.0f} mm)")
+                f"{where}; held, they lie at {expected * 1e3:.1f}…{top * 1e3:.1f} mm ({band})")
     return None

@@ -23,6 +23,7 @@ from tactree.skills.route import (
     CLIP_HALF_LENGTH,
     FINGER_HALF_REACH,
     RETAINED_BAND,
+    SAG_PER_SPAN,
     check_bundle,
     clamp_overshoot,
     retention_failure,
@@ -130,6 +131,24 @@ def test_retention_failure_compares_the_heights_seen_with_the_line_into_the_chan
     else:
         assert reason is not None and reason.startswith("wires not retained by clip3: proximity saw wire centres at ")
         assert f"(± {RETAINED_BAND * 1e3:.0f} mm)" in reason
+
+
+@pytest.mark.parametrize(("low", "span", "held"), [  # lowest wire centre seen (mm under the line), span anchor→clip (m)
+    (-5.9, 0.17, True),   # slack wires 17 cm from the connector, sagging as measured before clip2
+    (-3.5, 0.17, True),
+    (-6.5, 0.17, False),  # lower still: on the way to the board
+    (-5.0, 0.04, False),  # as low over a 4 cm span: the wires missed the clip
+])
+def test_retention_failure_allows_for_the_sag_of_a_long_span(low: float, span: float, held: bool) -> None:
+    cell = load_cell(DEFAULT_CELL, Diagnostics())
+    floor = cell.clip_pose("clip3").p_world[2] + 0.0004
+    sweep = _sweep_seeing(floor + low * 1e-3, floor + 2.4e-3, cell.wire.radius)
+    sag = SAG_PER_SPAN * span
+    reason = retention_failure(cell, "clip3", sweep, 0.02, floor, sag=sag)
+    if held:
+        assert reason is None
+    else:
+        assert reason is not None and f"(+{RETAINED_BAND * 1e3:.0f}/−{(RETAINED_BAND + sag) * 1e3:.1f} mm)" in reason
 
 
 def test_retention_failure_when_nothing_is_seen_before_the_clip() -> None:
