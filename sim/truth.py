@@ -46,9 +46,14 @@ class GroundTruth:
         return chain_points(self.data, ids, np.asarray(chain.segment_lengths), per_segment=8)
 
     def audit(self) -> dict[str, dict[str, object]]:
-        """What a benchmark checks after a run: which connectors are locked, which wires each clip retains."""
+        """What a benchmark checks after a run: which connectors are locked, which wires each clip retains, and
+        each branch's wires (so a clip holding only some of them can be told)."""
+        wires: dict[str, list[str]] = {}
+        for chain, _ in self._wires.values():
+            wires.setdefault(chain.branch, []).append(chain.name)
         return {"connectors_locked": {b: self.connector_locked(b) for b in sorted(self._connector)},
-                "clips": {c: self.wires_in_clip(c) for c in sorted(self.scene.clip_frames)}}
+                "clips": {c: self.wires_in_clip(c) for c in sorted(self.scene.clip_frames)},
+                "wires": {b: sorted(names) for b, names in sorted(wires.items())}}
 
     def wires_in_clip(self, clip: str) -> list[str]:
         """Names of the wires with a centreline point retained by ``clip``."""

@@ -157,6 +157,25 @@ class CampaignResult:
         return [t.trial for t in self.trials
                 if t.status == "SUCCESS" and not all(t.truth.get("connectors_locked", {}).values())]
 
+    def partial_clips(self) -> dict[int, dict[str, str]]:
+        """Ground truth: per trial, the clips that ended holding some but not all of a branch's wires, as
+        ``{clip: "BRANCH k/n"}`` (a clip check that sees the wires' heights, not their number, passes those)."""
+        out: dict[int, dict[str, str]] = {}
+        for t in self.trials:
+            branch_of = {w: b for b, names in t.truth.get("wires", {}).items() for w in names}
+            for clip, held in t.truth.get("clips", {}).items():
+                for b in sorted({branch_of[w] for w in held if w in branch_of}):
+                    k, n = sum(branch_of.get(w) == b for w in held), len(t.truth["wires"][b])
+                    if k < n:
+                        out.setdefault(t.trial, {})[clip] = f"{b} {k}/{n}"
+        return out
+
+    def partial_successes(self) -> list[int]:
+        """Trials the tree reported as a success although the ground truth has a clip holding only some of a
+        branch's wires."""
+        partial = self.partial_clips()
+        return [t.trial for t in self.trials if t.status == "SUCCESS" and t.trial in partial]
+
     def to_json(self) -> dict[str, Any]:
         n, k = len(self.trials), self.successes
         per_trial = [{"trial": t.trial, "seed": t.seed, "status": t.status, "sim_time": t.sim_time, "wall_time": t.wall_time,
@@ -165,7 +184,10 @@ class CampaignResult:
         return {"spec": self.spec, "backend": self.backend, "seed": self.seed, "trials": n, "successes": k, "success_rate": k / n,
                 "wilson95": list(wilson_interval(k, n)), "groups": self.groups(), "failures": self.failures(),
                 "failure_groups": self.failure_groups(), "recoveries": self.recoveries(), "per_trial": per_trial,
-                "locked": self.locked(), "all_locked": self.all_locked(), "clips_retained": self.clips_retained(), "false_successes": self.false_successes(), "times": self.times(), "wall_time": self.wall_time, "workers": self.workers, "ablate": self.ablate, "out_dir": self.out_dir}
+                "locked": self.locked(), "all_locked": self.all_locked(), "clips_retained": self.clips_retained(),
+                "false_successes": self.false_successes(), "partial_clips": self.partial_clips(),
+                "partial_successes": self.partial_successes(), "times": self.times(), "wall_time": self.wall_time,
+                "workers": self.workers, "ablate": self.ablate, "out_dir": self.out_dir}
 
     def summary(self) -> Group:
         """The campaign as rich tables: outcome, groups, failures, recoveries, times."""
@@ -199,6 +221,9 @@ class CampaignResult:
                                 ("connector", "locked"), rows))
             clips = [(c, f"{r['trials']}/{n}", f"{r['wires_mean']:.2f}") for c, r in self.clips_retained().items() if r["trials"]]
             if clips:
+                partial = self.partial_successes()
+                clips.append(("reported success, a clip holding only some of a branch's wires",
+                              f"{len(partial)}" + (f" (trials {_ids(partial)})" if partial else ""), ""))
                 parts.append(_table("ground truth: clips retaining wires at the end", ("clip", "trials with a wire", "wires (mean)"), clips))
         return Group(*parts)
 

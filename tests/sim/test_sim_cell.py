@@ -159,6 +159,9 @@ def test_a_wire_pressed_into_a_clip_snaps_in_and_stays(make_backend) -> None:
     b.data.xfrc_applied[body] = 0.0
     b.step(0.2)
     assert "LU11/wire2" in b.truth.wires_in_clip("clip2")
+    audit = b.truth.audit()  # what a campaign keeps: the clip holds one of the branch's three wires
+    assert "LU11/wire2" in audit["clips"]["clip2"]
+    assert audit["wires"]["LU11"] == ["LU11/wire0", "LU11/wire1", "LU11/wire2"] and set(audit["wires"]) == {"MO6", "LU11", "LU10"}
 
 
 # -- 3. reach -----------------------------------------------------------------------------------------------------------

@@ -64,6 +64,19 @@ def test_the_ground_truth_counts_the_wires_each_clip_retains() -> None:
     assert result.to_json()["clips_retained"]["clip2"]["trials"] == 2
 
 
+def test_the_ground_truth_finds_clips_holding_only_some_of_a_branchs_wires() -> None:
+    wires = {"LU10": ["LU10/wire0", "LU10/wire1"], "MO6": ["MO6/wire0"]}
+    clips = [{"clip8": ["LU10/wire0", "LU10/wire1"], "clip1": ["MO6/wire0"]},   # all held
+             {"clip8": ["LU10/wire1"], "clip9": [], "clip1": ["MO6/wire0"]},   # clip8 holds one of LU10's two
+             {"clip8": ["LU10/wire0"], "clip1": []}]                            # the same, in a failed trial
+    trials = [Trial(i, i, "FAILURE" if i == 2 else "SUCCESS", 1.0, 0.1, f"t{i}.mcap", 0.01,
+                    truth={"connectors_locked": {"LU10": True}, "clips": c, "wires": wires}) for i, c in enumerate(clips)]
+    result = CampaignResult("s.yaml", "sim", 0, 2, False, "out", trials, 1.0)
+    assert result.partial_clips() == {1: {"clip8": "LU10 1/2"}, 2: {"clip8": "LU10 1/2"}}
+    assert result.partial_successes() == [1]
+    assert result.to_json()["partial_successes"] == [1]
+
+
 def test_without_ground_truth_there_is_nothing_to_count() -> None:
     result = CampaignResult("s.yaml", "dryrun", 0, 1, False, "out", [Trial(0, 0, "SUCCESS", 1.0, 0.1, "t.mcap", 0.0)], 1.0)
     assert result.all_locked() is None
