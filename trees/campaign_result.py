@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import math
 import re
+from collections import Counter
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -162,12 +163,12 @@ class CampaignResult:
         ``{clip: "BRANCH k/n"}`` (a clip check that sees the wires' heights, not their number, passes those)."""
         out: dict[int, dict[str, str]] = {}
         for t in self.trials:
-            branch_of = {w: b for b, names in t.truth.get("wires", {}).items() for w in names}
+            wires = t.truth.get("wires", {})
+            branch_of = {w: b for b, names in wires.items() for w in names}
             for clip, held in t.truth.get("clips", {}).items():
-                for b in sorted({branch_of[w] for w in held if w in branch_of}):
-                    k, n = sum(branch_of.get(w) == b for w in held), len(t.truth["wires"][b])
-                    if k < n:
-                        out.setdefault(t.trial, {})[clip] = f"{b} {k}/{n}"
+                for b, k in sorted(Counter(branch_of[w] for w in held if w in branch_of).items()):
+                    if k < len(wires[b]):
+                        out.setdefault(t.trial, {})[clip] = f"{b} {k}/{len(wires[b])}"
         return out
 
     def partial_successes(self) -> list[int]:
