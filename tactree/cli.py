@@ -1,4 +1,4 @@
-"""The ``tactree`` command line: validate, render, run, bench, view, replay, blame, plot, skills.
+"""The ``tactree`` command line: validate, render, run, bench, bench-merge, view, replay, blame, plot, skills.
 
 Exit codes: 0 success (a valid spec, a tree that ended in SUCCESS), 1 a tree
 that ended in FAILURE, 2 a user error (invalid spec, missing file, unknown
@@ -257,6 +257,20 @@ def bench(
     target = out_dir or default_out_dir(spec, RUNS_DIR)
     result = _guarded(lambda: run_campaign(spec, trials, seed=seed, workers=workers, address=address, faults=faults,
                                            ablate=ablate == "recovery", backend=backend, out_dir=target))
+    out.print(result.summary())
+    if json_out is not None:
+        _write_json(json_out, result.to_json())
+
+
+@app.command("bench-merge")
+def bench_merge(
+    campaigns: Annotated[list[Path], typer.Argument(help="`tactree bench --json` files of one spec, backend and ablation, no seed twice")],
+    json_out: Annotated[Path | None, typer.Option("--json", help="write the combined statistics as JSON here")] = None,
+) -> None:
+    """Add up campaigns run in slices or on several machines: the same table and JSON as one `tactree bench`."""
+    from tactree.trees.campaign_merge import merge_campaigns
+
+    result = _guarded(lambda: merge_campaigns(campaigns))
     out.print(result.summary())
     if json_out is not None:
         _write_json(json_out, result.to_json())

@@ -140,7 +140,8 @@ def run_campaign(
     with _ray(workers, address) as slots:
         done = _run_jobs(jobs, min(slots, trials), progress)
     return CampaignResult(spec=str(spec_path), backend=backend, seed=seed, workers=slots, ablate=ablate, out_dir=str(out),
-                          trials=sorted(done, key=lambda t: t.trial), wall_time=time.perf_counter() - start)
+                          trials=sorted(done, key=lambda t: t.trial), wall_time=time.perf_counter() - start,
+                          faults=None if faults is None else str(faults))
 
 
 @contextmanager

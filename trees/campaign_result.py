@@ -14,7 +14,7 @@ from typing import Any
 from rich.console import Group
 from rich.table import Table
 
-__all__ = ["Trial", "CampaignResult", "wilson_interval", "reason_pattern"]
+__all__ = ["Trial", "CampaignResult", "wilson_interval", "reason_pattern", "seed_ranges"]
 
 
 @dataclass(frozen=True)
@@ -76,6 +76,19 @@ class CampaignResult:
     out_dir: str
     trials: list[Trial]
     wall_time: float
+    faults: str | None = None
+    """The ``--faults`` file the trials drew their faults from (``None``: the spec's or the cell's own)."""
+
+    @classmethod
+    def from_json(cls, data: dict[str, Any]) -> CampaignResult:
+        """The campaign a :meth:`to_json` dict describes (a ``tactree bench --json`` file), so that campaigns run in
+        slices or on several machines can be added up (:mod:`tactree.trees.campaign_merge`). Raises ``KeyError`` or
+        ``TypeError`` on a dict of another shape."""
+        failures = {f["trial"]: {"path": f["node"], "reason": f["reason"]} for f in data["failures"]}
+        trials = [Trial(t["trial"], t["seed"], t["status"], t["sim_time"], t["wall_time"], t["log"], t["ray_overhead"],
+                        failures.get(t["trial"]), t["recoveries"], t["groups"], t["truth"]) for t in data["per_trial"]]
+        return cls(data["spec"], data["backend"], data["seed"], data["workers"], data["ablate"], data["out_dir"], trials,
+                   data["wall_time"], data.get("faults"))
 
     @property
     def successes(self) -> int:
@@ -188,14 +201,14 @@ class CampaignResult:
                 "locked": self.locked(), "all_locked": self.all_locked(), "clips_retained": self.clips_retained(),
                 "false_successes": self.false_successes(), "partial_clips": self.partial_clips(),
                 "partial_successes": self.partial_successes(), "times": self.times(), "wall_time": self.wall_time,
-                "workers": self.workers, "ablate": self.ablate, "out_dir": self.out_dir}
+                "workers": self.workers, "ablate": self.ablate, "faults": self.faults, "out_dir": self.out_dir}
 
     def summary(self) -> Group:
         """The campaign as rich tables: outcome, groups, failures, recoveries, times."""
         n, k = len(self.trials), self.successes
         lo, hi = wilson_interval(k, n)
-        head = Table(title=f"{self.spec} on {self.backend}{' without recovery' if self.ablate else ''}: {n} trials, seeds {self.seed}…"
-                           f"{self.seed + n - 1}", title_justify="left", show_header=False)
+        head = Table(title=f"{self.spec} on {self.backend}{' without recovery' if self.ablate else ''}: {n} trials, seeds "
+                           f"{seed_ranges([t.seed for t in self.trials])}", title_justify="left", show_header=False)
         head.add_column()
         head.add_column(overflow="fold")  # paths are copied from here: fold them, never cut them short
         head.add_row("end-to-end success", f"{k}/{n} = {k / n:.1%}  (95 % Wilson {lo:.1%} – {hi:.1%})")
@@ -204,6 +217,7 @@ class CampaignResult:
         head.add_row("per trial, wall time", f"mean {t['wall_mean']:.2f} s, max {t['wall_max']:.2f} s")
         head.add_row("Ray overhead per trial", f"mean {t['overhead_mean']:.3f} s, max {t['overhead_max']:.3f} s")
         head.add_row("campaign wall time", f"{self.wall_time:.1f} s on {self.workers} worker{'s' if self.workers != 1 else ''}")
+        head.add_row("faults", self.faults or "the spec's or the cell's own")
         head.add_row("logs", self.out_dir)
         parts: list[Table] = [head]
         parts.append(_table("groups (the root's children; of the trials each ran in)", ("group", "succeeded", "rate"),
@@ -242,3 +256,14 @@ def _table(title: str, columns: tuple[str, ...], rows: list[tuple[str, ...]]) ->
 
 def _ids(trials: list[int], shown: int = 8) -> str:
     return ", ".join(map(str, trials[:shown])) + (" …" if len(trials) > shown else "")
+
+
+def seed_ranges(seeds: list[int]) -> str:
+    """``[100, …, 119, 140, …, 159]`` as ``100…119, 140…159``."""
+    runs: list[list[int]] = []
+    for seed in sorted(seeds):
+        if runs and seed == runs[-1][1] + 1:
+            runs[-1][1] = seed
+        else:
+            runs.append([seed, seed])
+    return ", ".join(f"{a}…{b}" if b > a else str(a) for a, b in runs)

@@ -70,6 +70,38 @@ def test_a_local_campaign_exits_0_and_writes_the_json(write_spec: WriteSpec, tmp
     assert len(list((tmp_path / "logs").glob("trial-*.mcap"))) == 2
 
 
+def test_slices_merged_give_the_campaign_run_at_once(write_spec: WriteSpec, tmp_path: Path) -> None:
+    """Trials depend only on their seeds: two slices (seeds 0–1 and 2) added up by ``bench-merge`` are the
+    three-trial campaign, trial by trial."""
+    spec = str(write_spec(RESCUE))
+
+    def bench(name: str, *args: str) -> dict:
+        out = tmp_path / f"{name}.json"
+        proc = tactree("bench", spec, "--workers", "1", "--backend", "dryrun", *args, "--out-dir", str(tmp_path / name),
+                       "--json", str(out), cwd=tmp_path)
+        assert proc.returncode == 0, proc.stderr
+        return json.loads(out.read_text(encoding="utf-8"))
+
+    whole = bench("whole", "--trials", "3", "--seed", "0")
+    bench("a", "--trials", "2", "--seed", "0")
+    bench("b", "--trials", "1", "--seed", "2")
+    merged_json = tmp_path / "merged.json"
+    proc = tactree("bench-merge", str(tmp_path / "a.json"), str(tmp_path / "b.json"), "--json", str(merged_json), cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    merged = json.loads(merged_json.read_text(encoding="utf-8"))
+    assert "3 trials, seeds 0…2" in proc.stdout
+    for key in ("trials", "successes", "wilson95", "groups", "recoveries", "failure_groups"):
+        assert merged[key] == whole[key], key
+    assert [(t["seed"], t["status"]) for t in merged["per_trial"]] == [(t["seed"], t["status"]) for t in whole["per_trial"]]
+    assert [(f["seed"], f["reason"]) for f in merged["failures"]] == [(f["seed"], f["reason"]) for f in whole["failures"]]
+
+
+def test_bench_merge_of_a_missing_file_exits_2(tmp_path: Path) -> None:
+    proc = tactree("bench-merge", "nope.json", cwd=tmp_path)
+    assert proc.returncode == 2
+    assert "nope.json:1:1: error: no such file" in proc.stderr and "Traceback" not in proc.stderr
+
+
 def _free_port() -> int:
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
