@@ -1,0 +1,197 @@
+"""Grasp-phase hidden Markov models (thesis §5.3.1, Eq. 5.1–5.2; §6.2.3, Eq. 6.7): one Gaussian HMM per finger over
+its tactile reading, whose hidden states are the phases of a grasp.
+
+A :class:`PhaseModel` is the fitted Θ = (A, B, Π) with full-covariance Gaussian emissions (Eq. 5.1). Training
+(:func:`train_phase_model`) runs hmmlearn's EM from a random start restricted to a topology: the sequential one of
+chapter 5 (:func:`sequential_topology`: each state goes to itself or a neighbour, and every grasp starts in the
+first state) or any other mask, such as the six-state grasp–release cycle of chapter 6. EM never makes a zero
+transition non-zero, so the topology survives training; :class:`PhaseModel` checks it did.
+
+Online, the thesis decodes the posterior of each state over a running window of observations (Eq. 5.2,
+:meth:`PhaseModel.window_posteriors`). :class:`ForwardFilter` gets the same quantity at the window's end,
+P(z_t | o_1..t), by one normalised forward step per tick. On a window that starts where the filter started the
+two are equal; on a running window they agree once the window is longer than the model's memory.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+from hmmlearn.hmm import GaussianHMM
+
+__all__ = ["PhaseModel", "model_problems", "sequential_topology", "train_phase_model", "ForwardFilter", "STOCHASTIC_TOLERANCE"]
+
+STOCHASTIC_TOLERANCE = 1e-6
+"""How far from 1 a probability row may sum."""
+MIN_COVAR = 1e-4
+"""Floor on the emissions' variances during EM, in the observation's unit squared."""
+
+
+def sequential_topology(n_states: int) -> np.ndarray:
+    """The allowed transitions of chapter 5's sequential model: stay, or move to an adjacent state."""
+    if n_states < 1:
+        raise ValueError("a phase model needs at least one state")
+    index = np.arange(n_states)
+    return np.abs(index[:, None] - index[None, :]) <= 1
+
+
+def model_problems(startprob: np.ndarray, transmat: np.ndarray, means: np.ndarray, covars: np.ndarray) -> list[str]:
+    """What makes these arrays no HMM: wrong shapes, rows that are not probabilities, covariances that are not
+    positive definite. Empty for a valid model."""
+    pi, a, mu, cov = (np.asarray(x, dtype=float) for x in (startprob, transmat, means, covars))
+    if pi.ndim != 1 or pi.size < 1:
+        return [f"startprob must be a vector of N ≥ 1 probabilities, got shape {pi.shape}"]
+    n = pi.size
+    found = []
+    if a.shape != (n, n):
+        found.append(f"transmat must be {n}×{n} for {n} states, got shape {a.shape}")
+    if mu.ndim != 2 or mu.shape[0] != n or mu.shape[1] < 1:
+        found.append(f"means must be {n}×D for {n} states, got shape {mu.shape}")
+    elif cov.shape != (n, mu.shape[1], mu.shape[1]):
+        found.append(f"covars must be {n}×{mu.shape[1]}×{mu.shape[1]}, got shape {cov.shape}")
+    if found:
+        return found
+    if np.any(pi < 0) or abs(pi.sum() - 1) > STOCHASTIC_TOLERANCE:
+        found.append(f"startprob is not a probability vector (sum {pi.sum():.6g}, min {pi.min():.3g})")
+    bad_rows = [i for i, row in enumerate(a) if np.any(row < 0) or abs(row.sum() - 1) > STOCHASTIC_TOLERANCE]
+    if bad_rows:
+        found.append(f"transmat rows {bad_rows} are not probability vectors (sums {[round(float(a[i].sum()), 6) for i in bad_rows]})")
+    if not np.all(np.isfinite(mu)) or not np.all(np.isfinite(cov)):
+        found.append("means and covars must be finite")
+    elif any(not np.allclose(c, c.T) or np.linalg.eigvalsh(c).min() <= 0 for c in cov):
+        found.append("every covariance must be symmetric positive definite")
+    return found
+
+
+@dataclass(frozen=True)
+class PhaseModel:
+    """A fitted phase HMM: start probabilities Π (N,), transitions A (N, N), means (N, D) and covariances (N, D, D)."""
+
+    startprob: np.ndarray
+    transmat: np.ndarray
+    means: np.ndarray
+    covars: np.ndarray
+
+    def __post_init__(self) -> None:
+        for name in ("startprob", "transmat", "means", "covars"):
+            object.__setattr__(self, name, np.asarray(getattr(self, name), dtype=float))
+        for problem in model_problems(self.startprob, self.transmat, self.means, self.covars):
+            raise ValueError(problem)
+
+    @property
+    def n_states(self) -> int:
+        return int(self.startprob.size)
+
+    @property
+    def n_features(self) -> int:
+        return int(self.means.shape[1])
+
+    @property
+    def topology(self) -> np.ndarray:
+        """Which transitions are allowed (non-zero), shape (N, N)."""
+        return self.transmat > 0
+
+    @cached_property
+    def hmm(self) -> GaussianHMM:
+        """The model as an hmmlearn :class:`GaussianHMM` (full covariances)."""
+        model = GaussianHMM(n_components=self.n_states, covariance_type="full", init_params="", params="")
+        model.startprob_, model.transmat_ = self.startprob, self.transmat
+        model.means_, model.covars_ = self.means, self.covars
+        return model
+
+    def window_posteriors(self, window: np.ndarray) -> np.ndarray:
+        """Posterior decoding of every state at every sample of ``window`` (T, D) (Eq. 5.2), by hmmlearn."""
+        return self.hmm.predict_proba(np.asarray(window, dtype=float).reshape(-1, self.n_features))
+
+    def map_states(self, sequence: np.ndarray) -> np.ndarray:
+        """The most probable state at each sample, by posterior decoding over the whole sequence (Eq. 6.12)."""
+        return self.window_posteriors(sequence).argmax(axis=1)
+
+    @classmethod
+    def from_hmm(cls, model: GaussianHMM) -> PhaseModel:
+        """The fitted parameters of an hmmlearn model with full covariances."""
+        return cls(model.startprob_.copy(), model.transmat_.copy(), model.means_.copy(), model.covars_.copy())
+
+    def to_dict(self) -> dict[str, list]:
+        """The parameters as nested lists (for a JSON file)."""
+        return {"startprob": self.startprob.tolist(), "transmat": self.transmat.tolist(),
+                "means": self.means.tolist(), "covars": self.covars.tolist()}
+
+
+def train_phase_model(sequences: Sequence[np.ndarray], n_states: int, *, topology: np.ndarray | None = None,
+                      start_state: int = 0, seed: int = 0, n_iter: int = 100) -> PhaseModel:
+    """Fit a phase HMM to observation sequences (each T_i × D) by EM (hmmlearn), from a random start within
+    ``topology`` (default :func:`sequential_topology`), every sequence starting in ``start_state``.
+
+    The transitions start as random probabilities over the allowed entries. The emissions start from a random
+    segmentation in time: each sequence is cut at N − 1 random instants and state j's mean and covariance are those
+    of every sequence's j-th piece, so the states start in the order a grasp goes through them (k-means, which
+    ignores time, lets EM settle with the first state on the press). The start distribution stays fixed (the
+    recording starts with the hand open).
+    """
+    allowed = sequential_topology(n_states) if topology is None else np.asarray(topology, dtype=bool)
+    if allowed.shape != (n_states, n_states) or not allowed.any(axis=1).all():
+        raise ValueError(f"a topology for {n_states} states is an {n_states}×{n_states} mask with an allowed move in every row")
+    data = [np.asarray(s, dtype=float) for s in sequences]
+    if not data or any(s.ndim != 2 or len(s) < n_states for s in data) or len({s.shape[1] for s in data}) != 1:
+        raise ValueError(f"training needs sequences of the same observation dimension, each of at least {max(n_states, 2)} samples")
+    rng = np.random.default_rng(seed)
+    transmat = np.where(allowed, rng.uniform(0.1, 1.0, size=allowed.shape), 0.0)
+    pieces: list[list[np.ndarray]] = [[] for _ in range(n_states)]
+    for s in data:
+        cuts = np.sort(rng.uniform(0.15, 0.85, size=n_states - 1)) * len(s)
+        for j, piece in enumerate(np.split(s, cuts.astype(int))):
+            pieces[j].append(piece)
+    pooled = [np.concatenate(p) for p in pieces]
+    d = data[0].shape[1]
+    model = GaussianHMM(n_components=n_states, covariance_type="full", init_params="", params="tmc",
+                        n_iter=n_iter, tol=1e-3, min_covar=MIN_COVAR, random_state=seed)
+    model.startprob_ = np.eye(n_states)[start_state]
+    model.transmat_ = transmat / transmat.sum(axis=1, keepdims=True)
+    model.means_ = np.stack([p.mean(axis=0) for p in pooled])
+    model.covars_ = np.stack([np.atleast_2d(np.cov(p.T)) + MIN_COVAR * np.eye(d) if len(p) > 1 else np.eye(d) for p in pooled])
+    model.fit(np.concatenate(data), [len(s) for s in data])
+    fitted = PhaseModel.from_hmm(model)
+    if np.any(fitted.topology & ~allowed):
+        raise RuntimeError("EM gave a forbidden transition a probability")  # cannot happen with hmmlearn's EM
+    return fitted
+
+
+class ForwardFilter:
+    """The running state posterior P(z_t | o_1..t) of a :class:`PhaseModel`, one normalised forward step per sample."""
+
+    def __init__(self, model: PhaseModel) -> None:
+        self.model = model
+        inverse = np.linalg.inv(np.linalg.cholesky(model.covars))  # L⁻¹ with Σ = L Lᵀ
+        self._whiten = inverse
+        # −½ log|Σ| = Σ log diag(L⁻¹)
+        self._log_norm = -0.5 * model.n_features * np.log(2 * np.pi) + np.log(np.diagonal(inverse, axis1=1, axis2=2)).sum(axis=1)
+        self._transposed = np.ascontiguousarray(model.transmat.T)
+        self._means = model.means
+        self.reset()
+
+    def reset(self) -> None:
+        """Forget the past: the next sample is the first of a sequence."""
+        self.posterior: np.ndarray | None = None
+
+    def log_emissions(self, observation: np.ndarray) -> np.ndarray:
+        """log b_j(o) of every state for one observation (Eq. 5.1)."""
+        z = np.matmul(self._whiten, (observation - self._means)[:, :, None])[:, :, 0]
+        return self._log_norm - 0.5 * np.einsum("nd,nd->n", z, z)
+
+    def update(self, observation: np.ndarray) -> np.ndarray:
+        """Fold in one observation (D,) and return the state posterior (N,)."""
+        log_b = self.log_emissions(np.asarray(observation, dtype=float))
+        prior = self.model.startprob if self.posterior is None else self._transposed @ self.posterior
+        weighted = prior * np.exp(log_b - log_b.max())
+        total = weighted.sum()
+        if not total > 0:  # every reachable state finds the sample impossible: decide in the log domain
+            with np.errstate(divide="ignore"):
+                log_w = np.log(np.maximum(prior, np.finfo(float).tiny)) + log_b
+            weighted = np.exp(log_w - log_w.max())
+            total = weighted.sum()
+        self.posterior = weighted / total
+        return self.posterior

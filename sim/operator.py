@@ -1,0 +1,174 @@
+"""A simulated operator for human-in-the-loop grasping: wants a grip-force level, feels only the vibration, answers
+with forearm sEMG. It lets HITL trees run end to end without a person. It is a model, and a simple one:
+
+* **Perception.** The operator feels each motor's PWM (period 0.5 s) and judges its duty cycle as the share of
+  the last period it vibrated, ``delay`` late (perception and reaction) and with Gaussian error ``duty_noise``
+  drawn anew each period; a duty under ``duty_threshold`` is not felt.
+* **Decision** (the two-motor band encoding of the fixed-target experiment, §5.4.2: motor 0 under the band, motor
+  1 over it). Feeling the under-motor, they close; the over-motor, they open; feeling neither, they relax. The
+  commanded speed grows with the duty felt, from ``min_intent`` (the least contraction that moves the hand, just
+  over the deadband) to their current top speed, and the command moves toward it in ``ramp`` seconds (the smooth,
+  progressive closures the thesis asked its subjects for). Each time the felt side flips (an overshoot one way or
+  the other) they grow more careful: the top speed is multiplied by ``caution``.
+* **Muscles.** The command becomes extensor and flexor drives (1 = the calibration's full contraction) over a
+  resting tone, with co-contraction of the antagonist, signal-dependent motor noise and first-order activation
+  dynamics (τ = 40 ms); :class:`~tactree.sim.semg_synth.EmgSynthesizer` turns them into raw 8-channel sEMG.
+
+Subjects differ in every parameter (:func:`draw_subjects`), their armband included. The calibration protocol of
+§5.4.1 (open and close twice, on cue) is :meth:`SimulatedOperator.calibration`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import signal
+
+from tactree.perception.muscle_synergy import NORMALISED_SPAN
+from tactree.perception.vibrotactile import PWM_PERIOD
+from tactree.sim.semg_synth import Armband, EmgSynthesizer, draw_armband
+
+__all__ = ["Subject", "draw_subjects", "SimulatedOperator", "CALIBRATION_CUES"]
+
+ACTIVATION_TAU = 0.04
+"""Time constant of muscle activation [s]."""
+CALIBRATION_CUES: tuple[tuple[str, float], ...] = (
+    ("rest", 2.0), ("close", 2.0), ("rest", 2.0), ("open", 2.0),
+    ("rest", 2.0), ("close", 2.0), ("rest", 2.0), ("open", 2.0), ("rest", 2.0),
+)
+"""The calibration protocol: cue and its duration [s]; two closings and two openings (§5.4.1)."""
+
+
+@dataclass(frozen=True)
+class Subject:
+    """One simulated person's parameters."""
+
+    index: int
+    armband: Armband
+    delay: float
+    """Perception and reaction delay [s]."""
+    duty_noise: float
+    """Error of a judged duty cycle (standard deviation, in duty)."""
+    duty_threshold: float
+    """Smallest duty felt."""
+    speed: float
+    """Largest velocity intent they command, in σ units (the calibration's full contraction is 0.5)."""
+    min_intent: float
+    """The least intent they command when they feel a motor at all."""
+    reactivity: float
+    """Intent per unit of duty felt, before saturating at ``speed``."""
+    ramp: float
+    """Time to move the command from zero to ``speed`` [s]."""
+    rest: float
+    """Resting drive of both muscle groups."""
+    cocontraction: float
+    """Share of a drive that the antagonist also gets."""
+    motor_noise: float
+    """Relative standard deviation of the drives."""
+    calibration_effort: float
+    """Drive of the calibration's contractions."""
+    caution: float
+    """Factor on the top speed after each overshoot."""
+
+
+def draw_subjects(n: int = 10, seed: int = 0) -> list[Subject]:
+    """``n`` subjects drawn from the population below, reproducibly from ``seed``."""
+    rng = np.random.default_rng(seed)
+    subjects = []
+    for i in range(n):
+        subjects.append(Subject(
+            index=i, armband=draw_armband(rng), delay=float(rng.uniform(0.15, 0.35)),
+            duty_noise=float(rng.uniform(0.03, 0.12)), duty_threshold=float(rng.uniform(0.03, 0.08)),
+            speed=float(rng.uniform(0.2, 0.4)), min_intent=float(rng.uniform(0.08, 0.12)),
+            reactivity=float(rng.uniform(0.6, 1.5)), ramp=float(rng.uniform(0.3, 0.8)),
+            rest=float(rng.uniform(0.02, 0.05)), cocontraction=float(rng.uniform(0.05, 0.2)),
+            motor_noise=float(rng.uniform(0.05, 0.15)), calibration_effort=float(rng.uniform(0.8, 1.0)), caution=float(rng.uniform(0.5, 0.8)),
+        ))
+    return subjects
+
+
+class SimulatedOperator:
+    """One subject at the armband; :meth:`emg` advances them by a tick."""
+
+    def __init__(self, subject: Subject, rng: np.random.Generator, rate: float = 1000.0, motors: int = 2) -> None:
+        self.subject = subject
+        self.rate = rate
+        self._rng = rng
+        self._synth = EmgSynthesizer(subject.armband, rng, rate)
+        lag = int(round((subject.delay + PWM_PERIOD) * rate))
+        self._felt = np.zeros((lag, motors), dtype=bool)
+        self._activation = np.full(2, subject.rest)
+        self.command = 0.0
+        """The velocity intent the operator means now, in σ units (> 0 opens)."""
+        self._t = 0.0
+        self._error = np.zeros(motors)
+        self._period = -1
+        self._side = 0
+        self.overshoots = 0
+        """How many times the felt side flipped."""
+
+    def emg(self, dt: float, motors: Sequence[bool]) -> np.ndarray:
+        """The raw sEMG [mV] of the next ``dt`` seconds, the motors vibrating as given meanwhile; shape (n, 8)."""
+        n = int(round((self._t + dt) * self.rate)) - int(round(self._t * self.rate))
+        states = np.asarray(motors, dtype=bool)
+        if n <= 0:
+            self._t += dt
+            return np.zeros((0, self.subject.armband.channels))
+        self._felt = np.concatenate([self._felt, np.repeat(states[None, :], n, axis=0)])[-self._felt.shape[0]:]
+        self.command = self._decide(dt)
+        self._t += dt
+        return self._synth.samples(self._drives(np.full(n, self.command)))
+
+    def perceived(self) -> np.ndarray:
+        """The duty cycle the operator judges each motor at now (0 for a motor not felt)."""
+        s = self.subject
+        period = int(self._t // PWM_PERIOD)
+        if period != self._period:  # a new judgement error each PWM period
+            self._period = period
+            self._error = self._rng.normal(0.0, s.duty_noise, size=self._error.shape)
+        window = self._felt[: int(round(PWM_PERIOD * self.rate))]
+        duty = np.where(window.any(axis=0), np.clip(window.mean(axis=0) + self._error, 0.0, 1.0), 0.0)  # silence is never misjudged
+        return np.where(duty >= s.duty_threshold, duty, 0.0)
+
+    def calibration(self) -> tuple[np.ndarray, np.ndarray]:
+        """The calibration recording: raw sEMG [mV] and the cue shown at each sample (``rest``, ``open``, ``close``).
+
+        The subject answers each cue ``delay`` late, ramping their contraction up and down over 0.2 s."""
+        s = self.subject
+        cues = np.concatenate([np.full(int(round(d * self.rate)), c) for c, d in CALIBRATION_CUES])
+        sign = np.select([cues == "open", cues == "close"], [1.0, -1.0], 0.0)
+        lag = int(round(s.delay * self.rate))
+        sign = np.concatenate([np.zeros(lag), sign[:-lag] if lag else sign])
+        width = int(0.2 * self.rate)
+        smooth = np.convolve(sign, np.ones(width) / width, mode="same")
+        command = smooth * s.calibration_effort * NORMALISED_SPAN
+        return self._synth.samples(self._drives(command)), cues
+
+    def _decide(self, dt: float) -> float:
+        s = self.subject
+        under, over = self.perceived()[:2]
+        side = -1 if under > 0 and under >= over else (1 if over > 0 else 0)
+        if side and self._side and side != self._side:
+            self.overshoots += 1
+        self._side = side or self._side
+        top = max(s.min_intent, s.speed * s.caution**self.overshoots)
+        felt = max(under, over)
+        goal = side * (s.min_intent + (top - s.min_intent) * min(1.0, s.reactivity * felt)) if side else 0.0
+        step = s.speed * dt / s.ramp
+        return float(self.command + np.clip(goal - self.command, -step, step))
+
+    def _drives(self, command: np.ndarray) -> np.ndarray:
+        """Extensor and flexor drives for commands in σ units, with co-contraction, noise and activation dynamics."""
+        s = self.subject
+        level = np.abs(command) / NORMALISED_SPAN
+        extensor = np.where(command > 0, level, 0.0)
+        flexor = np.where(command < 0, level, 0.0)
+        target = np.stack([extensor + s.cocontraction * flexor, flexor + s.cocontraction * extensor], axis=1)
+        target = s.rest + target * (1 + s.motor_noise * self._rng.standard_normal(target.shape))
+        decay = np.exp(-1.0 / (self.rate * ACTIVATION_TAU))
+        out, _ = signal.lfilter([1 - decay], [1.0, -decay], np.maximum(target, 0.0), axis=0, zi=(decay * self._activation)[None, :])
+        if len(out):
+            self._activation = out[-1]
+        return out
