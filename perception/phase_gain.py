@@ -17,7 +17,7 @@ import numpy as np
 
 from tactree.perception.phase_hmm import ForwardFilter, PhaseModel
 
-__all__ = ["evenly_spaced_gains", "shared_autonomy_gain", "ProbabilityFilter", "PhaseGain",
+__all__ = ["evenly_spaced_gains", "ProbabilityFilter", "PhaseGain",
            "k_max_for_closure_time", "k_min_for_touch"]
 
 
@@ -28,11 +28,6 @@ def evenly_spaced_gains(k_min: float, k_max: float, n_states: int) -> np.ndarray
     if n_states < 1:
         raise ValueError("gains need at least one state")
     return np.linspace(k_max, k_min, n_states) if n_states > 1 else np.array([k_max])
-
-
-def shared_autonomy_gain(posteriors: np.ndarray, gains: np.ndarray) -> float:
-    """λ = Σ_j k_j p_j (Eq. 5.3 / 6.8)."""
-    return float(np.dot(posteriors, gains))
 
 
 class ProbabilityFilter:
@@ -53,37 +48,53 @@ class ProbabilityFilter:
         self.value = None
 
     def update(self, p: np.ndarray) -> np.ndarray:
-        """Filter one probability vector; the result still sums to one."""
-        p = np.asarray(p, dtype=float)
-        self.value = p.copy() if self.value is None else self.alpha * p + (1 - self.alpha) * self.value
+        """Filter one probability vector; the result (the filter's own array: copy it to keep it) still sums to one."""
+        if self.value is None:
+            self.value = np.array(p, dtype=float)
+        else:
+            self.value += self.alpha * (np.asarray(p) - self.value)  # the same recursion, in place
         return self.value
 
 
 class PhaseGain:
-    """One finger's loop from tactile observation to λ: forward filter → probability filter → Eq. 5.3."""
+    """A finger's loop from tactile observation to λ: forward filter → probability filter → Eq. 5.3.
 
-    def __init__(self, model: PhaseModel, gains: Sequence[float], alpha: float = 1.0) -> None:
+    Given one model per finger (all of one shape), it runs the fingers together and :meth:`update` takes one
+    observation per finger (K, D) and returns the K gains; ``gains`` is then one row for all fingers or one per finger.
+    """
+
+    def __init__(self, models: PhaseModel | Sequence[PhaseModel], gains: Sequence[float] | np.ndarray, alpha: float = 1.0) -> None:
+        self.forward = ForwardFilter(models)
         k = np.asarray(gains, dtype=float)
-        if k.shape != (model.n_states,):
-            raise ValueError(f"{k.size} gains for a model of {model.n_states} states")
+        fingers = len(self.forward.models)
+        if k.shape not in ((self.forward.n_states,), (fingers, self.forward.n_states)):
+            raise ValueError(f"{k.shape[-1] if k.ndim else 1} gains for a model of {self.forward.n_states} states")
         if np.any(k <= 0):
             raise ValueError(f"gains must be positive, got {k.tolist()}")
-        self.gains = k
-        self.forward = ForwardFilter(model)
+        self._single = isinstance(models, PhaseModel)
+        self.gains = np.broadcast_to(k, (fingers, self.forward.n_states)).copy()
         self.smoothing = ProbabilityFilter(alpha)
-        self.gain = float(k[0])
-        """λ after the last observation; k_1 before any."""
+        self.reset()
 
     def reset(self) -> None:
+        """A new grasp: forget the posteriors; λ is k_1 until the first observation."""
         self.forward.reset()
         self.smoothing.reset()
-        self.gain = float(self.gains[0])
+        self._gain = self.gains[:, 0].copy()
 
-    def update(self, observation: np.ndarray) -> float:
-        """Fold in one tactile observation and return λ."""
-        p = self.smoothing.update(self.forward.update(observation))
-        self.gain = shared_autonomy_gain(p, self.gains)
-        return self.gain
+    @property
+    def gain(self) -> float | np.ndarray:
+        """λ after the last observation: a float for one finger, (K,) for K."""
+        return float(self._gain[0]) if self._single else self._gain.copy()
+
+    def update(self, observations: np.ndarray) -> float | np.ndarray:
+        """Fold in one tactile observation per finger and return λ (Eq. 5.3 over the filtered posteriors, Eq. 5.9)."""
+        p = self.smoothing.update(self.forward.update(observations))
+        if self._single:
+            self._gain[0] = np.dot(p, self.gains[0])
+            return float(self._gain[0])
+        self._gain = np.einsum("kn,kn->k", p, self.gains)
+        return self._gain
 
 
 def k_max_for_closure_time(closure_time: float, sigma_max: float, travel: float = 1.0, synergy: float = 1.0) -> float:

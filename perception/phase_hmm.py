@@ -161,37 +161,66 @@ def train_phase_model(sequences: Sequence[np.ndarray], n_states: int, *, topolog
 
 
 class ForwardFilter:
-    """The running state posterior P(z_t | o_1..t) of a :class:`PhaseModel`, one normalised forward step per sample."""
+    """The running state posterior P(z_t | o_1..t) of a :class:`PhaseModel`, one normalised forward step per sample.
 
-    def __init__(self, model: PhaseModel) -> None:
-        self.model = model
-        inverse = np.linalg.inv(np.linalg.cholesky(model.covars))  # L⁻¹ with Σ = L Lᵀ
-        self._whiten = inverse
-        # −½ log|Σ| = Σ log diag(L⁻¹)
-        self._log_norm = -0.5 * model.n_features * np.log(2 * np.pi) + np.log(np.diagonal(inverse, axis1=1, axis2=2)).sum(axis=1)
-        self._transposed = np.ascontiguousarray(model.transmat.T)
-        self._means = model.means
+    Given several models of one shape (one per finger of a hand), it steps them together on one observation per
+    model: numpy's per-call overhead, which dominates at these sizes, is then paid once for all fingers.
+    """
+
+    def __init__(self, models: PhaseModel | Sequence[PhaseModel]) -> None:
+        self._single = isinstance(models, PhaseModel)
+        self.models: list[PhaseModel] = [models] if isinstance(models, PhaseModel) else list(models)
+        if not self.models or len({(m.n_states, m.n_features) for m in self.models}) != 1:
+            raise ValueError("models stepped together must be at least one, all with the same numbers of states and features")
+        self.n_states, self.n_features = self.models[0].n_states, self.models[0].n_features
+        d = self.n_features
+        # log b_j(o) = −½ oᵀPo + oᵀPμ − ½ μᵀPμ − ½ log|2πΣ| with P = Σ⁻¹ (Eq. 5.1): one dot product per state with
+        # the features φ(o) = [vec(o oᵀ), o, 1]
+        covars = np.stack([m.covars for m in self.models])
+        precision = np.linalg.inv(covars)
+        means = np.stack([m.means for m in self.models])
+        linear = np.einsum("knij,knj->kni", precision, means)
+        constant = -0.5 * np.einsum("kni,kni->kn", means, linear) - 0.5 * np.linalg.slogdet(2 * np.pi * covars)[1]
+        self._quadratic = np.concatenate([-0.5 * precision.reshape(*precision.shape[:2], d * d), linear, constant[..., None]],
+                                         axis=-1)
+        self._transmat = np.stack([m.transmat for m in self.models])
+        self._start = np.stack([m.startprob for m in self.models])
+        self._ones = np.ones((len(self.models), 1))
         self.reset()
 
     def reset(self) -> None:
         """Forget the past: the next sample is the first of a sequence."""
-        self.posterior: np.ndarray | None = None
+        self._posterior: np.ndarray | None = None
 
-    def log_emissions(self, observation: np.ndarray) -> np.ndarray:
-        """log b_j(o) of every state for one observation (Eq. 5.1)."""
-        z = np.matmul(self._whiten, (observation - self._means)[:, :, None])[:, :, 0]
-        return self._log_norm - 0.5 * np.einsum("nd,nd->n", z, z)
+    @property
+    def posterior(self) -> np.ndarray | None:
+        """The posterior after the last sample, (N,) for one model and (K, N) for K; ``None`` before any."""
+        if self._posterior is None:
+            return None
+        return self._posterior[0] if self._single else self._posterior
 
-    def update(self, observation: np.ndarray) -> np.ndarray:
-        """Fold in one observation (D,) and return the state posterior (N,)."""
-        log_b = self.log_emissions(np.asarray(observation, dtype=float))
-        prior = self.model.startprob if self.posterior is None else self._transposed @ self.posterior
-        weighted = prior * np.exp(log_b - log_b.max())
-        total = weighted.sum()
-        if not total > 0:  # every reachable state finds the sample impossible: decide in the log domain
+    def log_emissions(self, observations: np.ndarray) -> np.ndarray:
+        """log b_j(o) of every state (Eq. 5.1): for one model of an observation (D,), shape (N,); for K models of
+        one observation each (K, D), shape (K, N)."""
+        log_b = self._log_emissions(observations)
+        return log_b[0] if self._single else log_b
+
+    def _log_emissions(self, observations: np.ndarray) -> np.ndarray:
+        o = np.asarray(observations, dtype=float).reshape(len(self.models), self.n_features)
+        features = np.concatenate([(o[:, :, None] * o[:, None, :]).reshape(len(o), -1), o, self._ones], axis=1)
+        return np.einsum("knf,kf->kn", self._quadratic, features)
+
+    def update(self, observations: np.ndarray) -> np.ndarray:
+        """Fold in one observation per model ((D,) for one model, (K, D) for K) and return the posterior."""
+        log_b = self._log_emissions(observations)
+        prior = self._start if self._posterior is None else np.einsum("kij,ki->kj", self._transmat, self._posterior)
+        weighted = prior * np.exp(log_b - log_b.max(axis=1, keepdims=True))
+        total = weighted.sum(axis=1, keepdims=True)
+        if not total.min() > 0:  # every reachable state finds the sample impossible: decide in the log domain
             with np.errstate(divide="ignore"):
                 log_w = np.log(np.maximum(prior, np.finfo(float).tiny)) + log_b
-            weighted = np.exp(log_w - log_w.max())
-            total = weighted.sum()
-        self.posterior = weighted / total
-        return self.posterior
+            lost = total[:, 0] <= 0
+            weighted[lost] = np.exp(log_w[lost] - log_w[lost].max(axis=1, keepdims=True))
+            total = weighted.sum(axis=1, keepdims=True)
+        self._posterior = weighted / total
+        return self._posterior[0] if self._single else self._posterior

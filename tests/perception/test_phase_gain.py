@@ -85,3 +85,15 @@ def test_k_min_is_the_largest_gain_whose_first_contact_peak_stays_under_the_thre
     assert k_min_for_touch([0.01, 0.05, 0.1, 0.5, 1.0], [0.02, 0.08, 0.15, 0.6, 1.3], threshold=0.2) == 0.1
     with pytest.raises(ValueError, match="measure lower gains"):
         k_min_for_touch([0.5, 1.0], [0.6, 1.3], threshold=0.2)
+
+
+def test_a_hand_runs_its_fingers_together_with_gains_per_finger() -> None:
+    gains = np.array([evenly_spaced_gains(0.1, 2.0, 3), evenly_spaced_gains(0.2, 1.0, 3)])
+    hand = PhaseGain([MODEL, MODEL], gains, alpha=0.5)
+    np.testing.assert_allclose(hand.gain, [2.0, 1.0])
+    thumb, index = PhaseGain(MODEL, gains[0], alpha=0.5), PhaseGain(MODEL, gains[1], alpha=0.5)
+    for o in ([0, 0, 0], [0.2, 0.4, 2.0], [0.5, 1.0, 5.0], [0.5, 1.0, 5.0]):
+        lam = hand.update(np.array([o, [0.0, 0.0, 0.0]]))
+        np.testing.assert_allclose(lam, [thumb.update(np.array(o, dtype=float)), index.update(np.zeros(3))])
+    with pytest.raises(ValueError, match="2 gains for a model of 3 states"):
+        PhaseGain([MODEL, MODEL], np.ones((2, 2)))

@@ -103,3 +103,15 @@ def test_training_input_is_checked() -> None:
         train_phase_model([np.zeros((10, 3)), np.zeros((10, 2))], 2)
     with pytest.raises(ValueError, match="allowed move in every row"):
         train_phase_model(dataset(), 3, topology=np.zeros((3, 3), dtype=bool))
+
+
+def test_fingers_stepped_together_equal_each_stepped_alone(model3: PhaseModel) -> None:
+    other = train_phase_model(dataset(seed=1), 3, seed=3)
+    seqs = [grasp(0.8, 0.8, np.random.default_rng(9)), grasp(0.6, 0.4, np.random.default_rng(10))]
+    n = min(len(s) for s in seqs)
+    together, alone = ForwardFilter([model3, other]), [ForwardFilter(model3), ForwardFilter(other)]
+    for t in range(n):
+        both = together.update(np.stack([seqs[0][t], seqs[1][t]]))
+        np.testing.assert_allclose(both, [alone[0].update(seqs[0][t]), alone[1].update(seqs[1][t])], atol=1e-12)
+    with pytest.raises(ValueError, match="same numbers of states and features"):
+        ForwardFilter([model3, train_phase_model(dataset(), 2, seed=0)])
