@@ -15,6 +15,7 @@ two are equal; on a running window they agree once the window is longer than the
 
 from __future__ import annotations
 
+import logging
 from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cached_property
@@ -26,8 +27,9 @@ __all__ = ["PhaseModel", "model_problems", "sequential_topology", "train_phase_m
 
 STOCHASTIC_TOLERANCE = 1e-6
 """How far from 1 a probability row may sum."""
+_HMMLEARN_LOG = logging.getLogger("hmmlearn.base")
 MIN_COVAR = 1e-4
-"""Floor on the emissions' variances during EM, in the observation's unit squared."""
+"""Default floor on the emissions' variances during EM, in the observation's unit squared."""
 
 
 def sequential_topology(n_states: int) -> np.ndarray:
@@ -122,7 +124,7 @@ class PhaseModel:
 
 
 def train_phase_model(sequences: Sequence[np.ndarray], n_states: int, *, topology: np.ndarray | None = None,
-                      start_state: int = 0, seed: int = 0, n_iter: int = 100) -> PhaseModel:
+                      start_state: int = 0, seed: int = 0, n_iter: int = 100, min_covar: float = MIN_COVAR) -> PhaseModel:
     """Fit a phase HMM to observation sequences (each T_i × D) by EM (hmmlearn), from a random start within
     ``topology`` (default :func:`sequential_topology`), every sequence starting in ``start_state``.
 
@@ -130,7 +132,7 @@ def train_phase_model(sequences: Sequence[np.ndarray], n_states: int, *, topolog
     segmentation in time: each sequence is cut at N − 1 random instants and state j's mean and covariance are those
     of every sequence's j-th piece, so the states start in the order a grasp goes through them (k-means, which
     ignores time, lets EM settle with the first state on the press). The start distribution stays fixed (the
-    recording starts with the hand open).
+    recording starts with the hand open). ``min_covar`` floors the emissions' variances [observation unit²].
     """
     allowed = sequential_topology(n_states) if topology is None else np.asarray(topology, dtype=bool)
     if allowed.shape != (n_states, n_states) or not allowed.any(axis=1).all():
@@ -148,12 +150,17 @@ def train_phase_model(sequences: Sequence[np.ndarray], n_states: int, *, topolog
     pooled = [np.concatenate(p) for p in pieces]
     d = data[0].shape[1]
     model = GaussianHMM(n_components=n_states, covariance_type="full", init_params="", params="tmc",
-                        n_iter=n_iter, tol=1e-3, min_covar=MIN_COVAR, random_state=seed)
+                        n_iter=n_iter, tol=1e-3, min_covar=min_covar, random_state=seed)
     model.startprob_ = np.eye(n_states)[start_state]
     model.transmat_ = transmat / transmat.sum(axis=1, keepdims=True)
     model.means_ = np.stack([p.mean(axis=0) for p in pooled])
-    model.covars_ = np.stack([np.atleast_2d(np.cov(p.T)) + MIN_COVAR * np.eye(d) if len(p) > 1 else np.eye(d) for p in pooled])
-    model.fit(np.concatenate(data), [len(s) for s in data])
+    model.covars_ = np.stack([np.atleast_2d(np.cov(p.T)) + min_covar * np.eye(d) if len(p) > 1 else np.eye(d) for p in pooled])
+    quiet = _HMMLEARN_LOG.level
+    _HMMLEARN_LOG.setLevel(logging.ERROR)  # EM's last steps can lose 1e-3 of log-likelihood to round-off; hmmlearn warns each time
+    try:
+        model.fit(np.concatenate(data), [len(s) for s in data])
+    finally:
+        _HMMLEARN_LOG.setLevel(quiet)
     fitted = PhaseModel.from_hmm(model)
     if np.any(fitted.topology & ~allowed):
         raise RuntimeError("EM gave a forbidden transition a probability")  # cannot happen with hmmlearn's EM

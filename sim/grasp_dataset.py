@@ -1,0 +1,62 @@
+"""The HMM training set of thesis §5.4.2, recorded in the simulation: 10 closure levels × 4 joint velocities = 40 grasps
+per device, each a continuous tactile sequence from the open hand to the closure level and a hold there.
+
+Closure levels run from 10 % to 100 % of the travel in 10 % steps (servo units 7900 → 2500 on the AR10, command
+0 → 255 on the gripper); velocities are 500, 1200, 1900 and 3600 servo units/s (AR10) and 50, 100, 150 and 200
+command units/s (gripper), as in the thesis.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from tactree.sim.hands import HandKind, build_hand
+
+__all__ = ["CLOSURES", "VELOCITIES", "GraspRecording", "record_grasp", "grasp_dataset", "RATE"]
+
+CLOSURES = tuple(round(0.1 * k, 1) for k in range(1, 11))
+VELOCITIES: dict[HandKind, tuple[float, ...]] = {"ar10": (500.0, 1200.0, 1900.0, 3600.0), "gripper": (50.0, 100.0, 150.0, 200.0)}
+RATE = 100.0
+"""Sampling rate of the recordings [Hz]."""
+REST, HOLD = 0.3, 1.0
+"""Time open before the closure starts, and held at the closure level after it [s]."""
+
+
+@dataclass(frozen=True)
+class GraspRecording:
+    """One grasp: the tactile reading of each sensorized finger at every sample, (T, fingers, features)."""
+
+    kind: HandKind
+    closure: float
+    velocity: float
+    tactile: np.ndarray
+    fingers: tuple[str, ...]
+
+    def finger(self, name: str) -> np.ndarray:
+        """One finger's sequence, (T, features)."""
+        return self.tactile[:, self.fingers.index(name)]
+
+
+def record_grasp(kind: HandKind, closure: float, velocity: float, *, seed: int = 0) -> GraspRecording:
+    """Close the hand at ``velocity`` [units/s] on every joint to ``closure`` (0–1) of its travel, hold, and record."""
+    rig = build_hand(kind, seed)
+    dt = 1.0 / RATE
+    direction = np.sign(rig.closed_units - rig.open_units)
+    target = rig.open_units + closure * (rig.closed_units - rig.open_units)
+    duration = REST + abs(target - rig.open_units) / velocity + HOLD
+    frames = []
+    for k in range(int(round(duration * RATE))):
+        if k * dt >= REST:
+            remaining = (target - rig.setpoint) * direction
+            rig.command_velocity(direction * np.minimum(velocity, remaining / dt), dt)
+        rig.step(dt)
+        frames.append(rig.tactile())
+    return GraspRecording(kind, closure, velocity, np.stack(frames), rig.fingers)
+
+
+def grasp_dataset(kind: HandKind, seed: int = 0) -> list[GraspRecording]:
+    """The 40 grasps of one device, velocity level by velocity level (the nested cross-validation's outer folds)."""
+    return [record_grasp(kind, c, v, seed=seed + 100 * i + j)
+            for i, v in enumerate(VELOCITIES[kind]) for j, c in enumerate(CLOSURES)]
