@@ -124,7 +124,8 @@ class PhaseModel:
 
 
 def train_phase_model(sequences: Sequence[np.ndarray], n_states: int, *, topology: np.ndarray | None = None,
-                      start_state: int = 0, seed: int = 0, n_iter: int = 100, min_covar: float = MIN_COVAR) -> PhaseModel:
+                      start_state: int = 0, seed: int = 0, n_iter: int = 100, min_covar: float = MIN_COVAR,
+                      emissions: tuple[np.ndarray, np.ndarray] | None = None) -> PhaseModel:
     """Fit a phase HMM to observation sequences (each T_i × D) by EM (hmmlearn), from a random start within
     ``topology`` (default :func:`sequential_topology`), every sequence starting in ``start_state``.
 
@@ -133,6 +134,8 @@ def train_phase_model(sequences: Sequence[np.ndarray], n_states: int, *, topolog
     of every sequence's j-th piece, so the states start in the order a grasp goes through them (k-means, which
     ignores time, lets EM settle with the first state on the press). The start distribution stays fixed (the
     recording starts with the hand open). ``min_covar`` floors the emissions' variances [observation unit²].
+    ``emissions`` (means (N, D), covariances (N, D, D)) replaces the segmentation as the emissions' start, for a
+    model whose states are laid out by hand (the velocity–force regions of ch. 6).
     """
     allowed = sequential_topology(n_states) if topology is None else np.asarray(topology, dtype=bool)
     if allowed.shape != (n_states, n_states) or not allowed.any(axis=1).all():
@@ -142,19 +145,15 @@ def train_phase_model(sequences: Sequence[np.ndarray], n_states: int, *, topolog
         raise ValueError(f"training needs sequences of the same observation dimension, each of at least {max(n_states, 2)} samples")
     rng = np.random.default_rng(seed)
     transmat = np.where(allowed, rng.uniform(0.1, 1.0, size=allowed.shape), 0.0)
-    pieces: list[list[np.ndarray]] = [[] for _ in range(n_states)]
-    for s in data:
-        cuts = np.sort(rng.uniform(0.15, 0.85, size=n_states - 1)) * len(s)
-        for j, piece in enumerate(np.split(s, cuts.astype(int))):
-            pieces[j].append(piece)
-    pooled = [np.concatenate(p) for p in pieces]
     d = data[0].shape[1]
+    means, covars = _segment_emissions(data, n_states, rng, min_covar) if emissions is None else emissions
+    if np.shape(means) != (n_states, d) or np.shape(covars) != (n_states, d, d):
+        raise ValueError(f"initial emissions must be {n_states}×{d} means and {n_states}×{d}×{d} covariances")
     model = GaussianHMM(n_components=n_states, covariance_type="full", init_params="", params="tmc",
                         n_iter=n_iter, tol=1e-3, min_covar=min_covar, random_state=seed)
     model.startprob_ = np.eye(n_states)[start_state]
     model.transmat_ = transmat / transmat.sum(axis=1, keepdims=True)
-    model.means_ = np.stack([p.mean(axis=0) for p in pooled])
-    model.covars_ = np.stack([np.atleast_2d(np.cov(p.T)) + min_covar * np.eye(d) if len(p) > 1 else np.eye(d) for p in pooled])
+    model.means_, model.covars_ = np.asarray(means, dtype=float), np.asarray(covars, dtype=float)
     quiet = _HMMLEARN_LOG.level
     _HMMLEARN_LOG.setLevel(logging.ERROR)  # EM's last steps can lose 1e-3 of log-likelihood to round-off; hmmlearn warns each time
     try:
@@ -165,6 +164,20 @@ def train_phase_model(sequences: Sequence[np.ndarray], n_states: int, *, topolog
     if np.any(fitted.topology & ~allowed):
         raise RuntimeError("EM gave a forbidden transition a probability")  # cannot happen with hmmlearn's EM
     return fitted
+
+
+def _segment_emissions(data: list[np.ndarray], n_states: int, rng: np.random.Generator,
+                       min_covar: float) -> tuple[np.ndarray, np.ndarray]:
+    """Start emissions from a random segmentation in time: state j gets every sequence's j-th piece."""
+    pieces: list[list[np.ndarray]] = [[] for _ in range(n_states)]
+    for s in data:
+        cuts = np.sort(rng.uniform(0.15, 0.85, size=n_states - 1)) * len(s)
+        for j, piece in enumerate(np.split(s, cuts.astype(int))):
+            pieces[j].append(piece)
+    pooled = [np.concatenate(p) for p in pieces]
+    d = data[0].shape[1]
+    covars = [np.atleast_2d(np.cov(p.T)) + min_covar * np.eye(d) if len(p) > 1 else np.eye(d) for p in pooled]
+    return np.stack([p.mean(axis=0) if len(p) else np.zeros(d) for p in pooled]), np.stack(covars)
 
 
 class ForwardFilter:

@@ -14,7 +14,8 @@ import numpy as np
 
 from tactree.sim.hands import HandKind, build_hand
 
-__all__ = ["CLOSURES", "VELOCITIES", "GraspRecording", "record_grasp", "grasp_dataset", "RATE"]
+__all__ = ["CLOSURES", "VELOCITIES", "GraspRecording", "record_grasp", "grasp_dataset", "RATE",
+           "CycleRecording", "record_cycle", "cycle_dataset", "CYCLE_CLOSURES", "CYCLE_PEAKS"]
 
 CLOSURES = tuple(round(0.1 * k, 1) for k in range(1, 11))
 VELOCITIES: dict[HandKind, tuple[float, ...]] = {"ar10": (500.0, 1200.0, 1900.0, 3600.0), "gripper": (50.0, 100.0, 150.0, 200.0)}
@@ -60,3 +61,50 @@ def grasp_dataset(kind: HandKind, seed: int = 0) -> list[GraspRecording]:
     """The 40 grasps of one device, velocity level by velocity level (the nested cross-validation's outer folds)."""
     return [record_grasp(kind, c, v, seed=seed + 100 * i + j)
             for i, v in enumerate(VELOCITIES[kind]) for j, c in enumerate(CLOSURES)]
+
+
+CYCLE_CLOSURES = (0.5, 0.7, 0.9)
+CYCLE_PEAKS = (0.1, 0.2, 0.3, 0.4)
+"""The ch. 6 training set: 3 closure levels × 4 trapezoidal velocity profiles, peak closing intent in σ units."""
+RAMP, REGULATE = 0.3, 1.5
+"""Ramp time of a trapezoidal profile, and the time held at the closure level between grasp and release [s]."""
+
+
+@dataclass(frozen=True)
+class CycleRecording:
+    """One grasp–release cycle: the closing intent v (T,) and each sensorized finger's grip strength (T, fingers)."""
+
+    kind: HandKind
+    closure: float
+    peak: float
+    velocity: np.ndarray
+    strength: np.ndarray
+
+    def observations(self, finger: int) -> np.ndarray:
+        """O = [v, ‖T‖] of one finger (§6.3.2), (T, 2)."""
+        return np.stack([self.velocity, self.strength[:, finger]], axis=1)
+
+
+def record_cycle(kind: HandKind, closure: float, peak: float, *, gain: float = 1.0, seed: int = 0) -> CycleRecording:
+    """Close with a trapezoidal intent of ``peak`` (ramp, plateau, ramp) until ``closure`` is reached, hold, then
+    open with the mirrored profile back to the open hand; the joints move at Q̇ = gain · S_G · σ (Eq. 5.7)."""
+    rig = build_hand(kind, seed)
+    dt = 1.0 / RATE
+    travel = closure * abs(rig.closed_units - rig.open_units)
+    speed = gain * abs(rig.open_units - rig.closed_units) * peak  # units/s at the plateau
+    plateau = max(travel / speed - RAMP, 0.0)  # the ramps together cover one RAMP at full speed
+    profile = np.concatenate([np.linspace(0, 1, int(RAMP * RATE)), np.ones(int(plateau * RATE)), np.linspace(1, 0, int(RAMP * RATE))])
+    intent = np.concatenate([np.zeros(int(REST * RATE)), peak * profile, np.zeros(int(REGULATE * RATE)), -peak * profile,
+                             np.zeros(int(HOLD * RATE))])
+    direction = np.sign(rig.closed_units - rig.open_units)
+    strength = []
+    for v in intent:
+        rig.command_velocity(np.full(rig.joints, direction * gain * abs(rig.open_units - rig.closed_units) * v), dt)
+        rig.step(dt)
+        strength.append(np.linalg.norm(rig.tactile(), axis=1))
+    return CycleRecording(kind, closure, peak, intent, np.stack(strength))
+
+
+def cycle_dataset(kind: HandKind, seed: int = 0) -> list[CycleRecording]:
+    """The 12 grasp–release cycles of one device (§6.3.2)."""
+    return [record_cycle(kind, c, p, seed=seed + 10 * i + j) for i, c in enumerate(CYCLE_CLOSURES) for j, p in enumerate(CYCLE_PEAKS)]
