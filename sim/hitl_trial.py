@@ -1,0 +1,88 @@
+"""One trial of the fixed hand–object experiment of thesis §5.4.2, in the simulation: a simulated operator, calibrated
+first, grasps the hung object with the simulated hand through the shared-autonomy loop and must hold the grip
+strength in ``target ± 0.1`` for 5 s, feeling only the two-motor band encoding.
+
+The metrics are those of §5.5.1: completion time T_c (from the start to the end of the 5 s hold), overshoot
+f_os = max(f_ext − target) up to then, and effort M_e = ∫|σ| dt (σ of Eq. 5.11).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from tactree.perception.intent_decoder import IntentDecoder
+from tactree.perception.muscle_synergy import calibrate
+from tactree.perception.phase_gain import PhaseGain, ProbabilityFilter
+from tactree.perception.phase_hmm import PhaseModel
+from tactree.perception.semg import EmgProcessor
+from tactree.perception.vibrotactile import BandEncoding
+from tactree.sim.hands import FINGERS, SENSED, HandKind, build_hand
+from tactree.sim.operator import SimulatedOperator, Subject
+from tactree.skills.shared_autonomy import SharedAutonomyLoop
+
+__all__ = ["TrialResult", "fixed_object_trial", "joint_fingers", "TICK", "HOLD_TIME", "PROBABILITY_CUTOFF"]
+
+TICK = 0.01
+"""Loop period [s] (the rate the HMMs' training data were recorded at)."""
+HOLD_TIME = 5.0
+"""Time the grip must stay in the band [s] (§5.4.2)."""
+PROBABILITY_CUTOFF = 2.0
+"""Cut-off of the Eq. 5.9 filter on the posteriors [Hz]."""
+
+
+@dataclass(frozen=True)
+class TrialResult:
+    success: bool
+    completion_time: float
+    """T_c [s]; the time-out when the trial failed."""
+    overshoot: float
+    """f_os [N or V]; negative when the grip never passed the target."""
+    effort: float
+    """M_e = ∫|σ| dt."""
+    trace: dict[str, np.ndarray] = field(default_factory=dict)
+    """Per tick (when recorded): ``t``, ``strength``, ``sigma``, ``gain`` (reference finger)."""
+
+
+def joint_fingers(kind: HandKind) -> np.ndarray:
+    """For each joint, the sensorized finger whose gain it takes (unsensed fingers take the last sensorized one's)."""
+    sensed = SENSED[kind]
+    joints_per_finger = 2 if kind == "ar10" else 1
+    return np.repeat([sensed.index(f) if f in sensed else len(sensed) - 1 for f in FINGERS[kind]], joints_per_finger)
+
+
+def fixed_object_trial(kind: HandKind, subject: Subject, target: float, *, models: Sequence[PhaseModel] | None = None,
+                       gains: np.ndarray | None = None, constant_gain: float = 1.0, seed: int = 0, timeout: float = 60.0,
+                       record: bool = False) -> TrialResult:
+    """Run one trial: the phase models (one per sensorized finger) and their gains, or a constant gain without them."""
+    rig = build_hand(kind, seed)
+    operator = SimulatedOperator(subject, np.random.default_rng(seed))
+    raw, cues = operator.calibration()
+    decoder = IntentDecoder(calibrate(EmgProcessor().process(raw), cues))
+    phase = None
+    if models is not None:
+        if gains is None:
+            raise ValueError("phase models need their gains")
+        phase = PhaseGain(list(models), gains, alpha=ProbabilityFilter.with_cutoff(PROBABILITY_CUTOFF, 1 / TICK).alpha)
+    band = BandEncoding(target)
+    loop = SharedAutonomyLoop(decoder, rig.synergy, joint_fingers(kind), band, phase=phase, constant_gain=constant_gain)
+    motors = (False, False)
+    t, effort, overshoot, inside_since = 0.0, 0.0, -np.inf, None
+    trace: dict[str, list[float]] = {"t": [], "strength": [], "sigma": [], "gain": []}
+    while t < timeout:
+        step = loop.tick(operator.emg(TICK, motors), rig.tactile(), t)
+        rig.command_velocity(step.velocity, TICK)
+        rig.step(TICK)
+        motors = step.motors
+        t += TICK
+        effort += abs(step.sigma) * TICK
+        overshoot = max(overshoot, step.strength - target)
+        if record:
+            for key, value in (("t", t), ("strength", step.strength), ("sigma", step.sigma), ("gain", float(step.gains[0]))):
+                trace[key].append(value)
+        inside_since = (inside_since if inside_since is not None else t) if band.inside(step.strength) else None
+        if inside_since is not None and t - inside_since >= HOLD_TIME - 1e-9:
+            return TrialResult(True, t, overshoot, effort, {k: np.array(v) for k, v in trace.items()})
+    return TrialResult(False, timeout, overshoot, effort, {k: np.array(v) for k, v in trace.items()})

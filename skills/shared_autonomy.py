@@ -1,0 +1,74 @@
+"""The closed loop of thesis Fig. 5.1, one tick at a time: operator sEMG → intent σ_db → per-finger gains from the
+phase posteriors → synergy joint velocities → tactile → grip-strength estimate → vibrotactile command.
+
+* Intent: :class:`~tactree.perception.intent_decoder.IntentDecoder` (Eq. 5.11–5.12), zero while the stream is out.
+* Gains: λ_i from each sensorized finger's phase HMM (Eq. 5.3, filtered by Eq. 5.9), or one constant gain (the
+  thesis's baseline, ``phase=None``). Fingers without a sensor (the AR10's ring and little) take the gain of the
+  last sensorized one.
+* Command: Q̇ = Λ S_G σ_db (Eq. 5.7–5.8), in the device's units per second.
+* Feedback: the grip strength of the reference finger (the thumb, or one gripper pad: Eq. 5.13–5.14), encoded as the
+  two motors' duty cycles of the band encoding and switched by their 0.5 s PWM.
+
+It talks to no device: the caller reads the sensors, feeds them in, and applies what :meth:`tick` returns, so the
+same loop runs in the simulation, in a skill, or on a real hand.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from tactree.perception.intent_decoder import IntentDecoder
+from tactree.perception.phase_gain import PhaseGain
+from tactree.perception.vibrotactile import BandEncoding, grip_strength, pwm_on
+
+__all__ = ["SharedAutonomyLoop", "LoopStep"]
+
+
+@dataclass(frozen=True)
+class LoopStep:
+    """What one tick decided."""
+
+    velocity: np.ndarray
+    """Q̇ per joint [device units/s]."""
+    motors: tuple[bool, bool]
+    """Whether the under- and the over-motor vibrate."""
+    strength: float
+    """The grip-strength estimate fed back [N or V]."""
+    sigma: float
+    """σ before the deadband (Eq. 5.11)."""
+    sigma_db: float
+    gains: np.ndarray
+    """λ per sensorized finger."""
+
+
+class SharedAutonomyLoop:
+    """One hand's shared-autonomy loop. ``synergy`` is S_G per joint and ``joint_finger`` the sensorized finger whose
+    gain each joint takes; ``phase`` is ``None`` for a constant gain ``constant_gain``."""
+
+    def __init__(self, decoder: IntentDecoder, synergy: np.ndarray, joint_finger: np.ndarray, feedback: BandEncoding, *,
+                 phase: PhaseGain | None = None, constant_gain: float = 1.0, reference_finger: int = 0) -> None:
+        self.decoder = decoder
+        self.synergy = np.asarray(synergy, dtype=float)
+        self.joint_finger = np.asarray(joint_finger, dtype=int)
+        if self.joint_finger.shape != self.synergy.shape:
+            raise ValueError("one sensorized finger per joint")
+        self.feedback = feedback
+        self.phase = phase
+        self.constant_gain = constant_gain
+        self.reference_finger = reference_finger
+        fingers = int(self.joint_finger.max()) + 1
+        self._gains = np.full(fingers, constant_gain) if phase is None else np.atleast_1d(np.asarray(phase.gain, dtype=float))
+
+    def tick(self, raw_emg: np.ndarray, tactile: np.ndarray, now: float) -> LoopStep:
+        """One tick at run time ``now`` [s]: the sEMG samples since the last tick (n, 8) and each sensorized finger's
+        tactile reading (fingers, features)."""
+        sigma_db = self.decoder.update(raw_emg, now)
+        if self.phase is not None:
+            self._gains = np.atleast_1d(np.asarray(self.phase.update(tactile), dtype=float))
+        velocity = self._gains[self.joint_finger] * self.synergy * sigma_db
+        strength = grip_strength(tactile[self.reference_finger])
+        under, over = self.feedback.duties(strength)
+        return LoopStep(velocity, (pwm_on(under, now), pwm_on(over, now)), strength, self.decoder.sigma, sigma_db,
+                        self._gains.copy())
