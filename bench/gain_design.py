@@ -9,7 +9,7 @@ k_min: the hand closes on its object at Q̇ = k S_G σ_max; the moment the grip 
 (five times the sensor noise) the command stops (the set-point holds), and the peak grip strength of the next
 0.5 s is the first-contact peak. Closing is σ < 0 (σ > 0 opens, Eq. 5.11). k_min is the largest k of the grid whose peak stays under f_th.
 
-    .venv/bin/python bench/gain_design.py [--closure-time 1.0] [--threshold 0.3]
+    .venv/bin/python bench/gain_design.py [--closure-time 1.0] [--threshold 0.2]
 """
 
 from __future__ import annotations
@@ -55,7 +55,7 @@ def ramp_closure(kind: HandKind, gain: float, closure_time: float) -> float:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--closure-time", type=float, default=1.0, help="the human's closure time T_h [s]")
-    parser.add_argument("--threshold", type=float, default=0.3, help="f_th, the touch threshold [N or V]")
+    parser.add_argument("--threshold", type=float, default=0.2, help="f_th, the touch threshold [N or V]")
     args = parser.parse_args()
     k_max = k_max_for_closure_time(args.closure_time, SIGMA_MAX)
     print(f"k_max = 2 / (σ_max T_h) = {k_max:.2f} (T_h = {args.closure_time} s, σ_max = {SIGMA_MAX})")

@@ -78,7 +78,7 @@ def plot(results: dict, path: Path) -> None:
     for col, (kind, r) in enumerate(results.items()):
         for row, (metric, label) in enumerate(METRICS):
             ax = axes[row][col]
-            ax.boxplot([[t[metric] for t in r["controllers"][c]["rows"]] for c in CONTROLLERS], labels=list(CONTROLLERS))
+            ax.boxplot([[t[metric] for t in r["controllers"][c]["rows"]] for c in CONTROLLERS], tick_labels=list(CONTROLLERS))
             ax.set_ylabel(label)
             if row == 0:
                 ax.set_title(f"{kind} (unit: {'N' if kind == 'ar10' else 'V'})")
@@ -107,10 +107,10 @@ def main() -> None:
         for metric, test in r["tests"].items():
             pairs = ", ".join(f"{k} p={v:.3g}{'*' if v < 0.05 / 6 else ''}" for k, v in test.items() if k != "friedman_p")
             print(f"  {metric}: Friedman p={test['friedman_p']:.3g}; Wilcoxon (* = p < 0.05/6): {pairs}")
-    if args.plot:
-        plot(results, args.plot)
     if args.json:
         args.json.write_text(json.dumps(results, indent=1) + "\n")
+    if args.plot:
+        plot(results, args.plot)
 
 
 if __name__ == "__main__":

@@ -53,14 +53,21 @@ def joint_fingers(kind: HandKind) -> np.ndarray:
     return np.repeat([sensed.index(f) if f in sensed else len(sensed) - 1 for f in FINGERS[kind]], joints_per_finger)
 
 
-def fixed_object_trial(kind: HandKind, subject: Subject, target: float, *, models: Sequence[PhaseModel] | None = None,
+def fixed_object_trial(kind: HandKind, subject: Subject | None, target: float, *, models: Sequence[PhaseModel] | None = None,
                        gains: np.ndarray | None = None, constant_gain: float = 1.0, seed: int = 0, timeout: float = 60.0,
-                       record: bool = False) -> TrialResult:
-    """Run one trial: the phase models (one per sensorized finger) and their gains, or a constant gain without them."""
+                       record: bool = False, reference_speed: float | None = None) -> TrialResult:
+    """Run one trial: the phase models (one per sensorized finger) and their gains, or a constant gain without them.
+
+    With ``reference_speed`` the subject is replaced by the constant speed reference of §5.5.4: the intent is
+    −reference_speed (closing) while the grip is under the band, +reference_speed over it and 0 inside."""
+    if subject is None and reference_speed is None:
+        raise ValueError("a trial needs a subject or a reference speed")
     rig = build_hand(kind, seed)
-    operator = SimulatedOperator(subject, np.random.default_rng(seed))
-    raw, cues = operator.calibration()
-    decoder = IntentDecoder(calibrate(EmgProcessor().process(raw), cues))
+    operator = SimulatedOperator(subject, np.random.default_rng(seed)) if subject is not None and reference_speed is None else None
+    decoder = None
+    if operator is not None:
+        raw, cues = operator.calibration()
+        decoder = IntentDecoder(calibrate(EmgProcessor().process(raw), cues))
     phase = None
     if models is not None:
         if gains is None:
@@ -69,10 +76,15 @@ def fixed_object_trial(kind: HandKind, subject: Subject, target: float, *, model
     band = BandEncoding(target)
     loop = SharedAutonomyLoop(decoder, rig.synergy, joint_fingers(kind), band, phase=phase, constant_gain=constant_gain)
     motors = (False, False)
-    t, effort, overshoot, inside_since = 0.0, 0.0, -np.inf, None
+    t, effort, overshoot, inside_since, strength = 0.0, 0.0, -np.inf, None, 0.0
     trace: dict[str, list[float]] = {"t": [], "strength": [], "sigma": [], "gain": []}
     while t < timeout:
-        step = loop.tick(operator.emg(TICK, motors), rig.tactile(), t)
+        if operator is None:
+            under, over = band.duties(strength)
+            step = loop.tick(None, rig.tactile(), t, intent=float(np.sign(over - under)) * float(reference_speed))
+        else:
+            step = loop.tick(operator.emg(TICK, motors), rig.tactile(), t)
+        strength = step.strength
         rig.command_velocity(step.velocity, TICK)
         rig.step(TICK)
         motors = step.motors

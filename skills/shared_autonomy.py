@@ -45,9 +45,10 @@ class LoopStep:
 
 class SharedAutonomyLoop:
     """One hand's shared-autonomy loop. ``synergy`` is S_G per joint and ``joint_finger`` the sensorized finger whose
-    gain each joint takes; ``phase`` is ``None`` for a constant gain ``constant_gain``."""
+    gain each joint takes; ``phase`` is ``None`` for a constant gain ``constant_gain``; ``decoder`` is ``None`` when
+    the intent is given at every tick."""
 
-    def __init__(self, decoder: IntentDecoder, synergy: np.ndarray, joint_finger: np.ndarray, feedback: BandEncoding, *,
+    def __init__(self, decoder: IntentDecoder | None, synergy: np.ndarray, joint_finger: np.ndarray, feedback: BandEncoding, *,
                  phase: PhaseGain | None = None, constant_gain: float = 1.0, reference_finger: int = 0) -> None:
         self.decoder = decoder
         self.synergy = np.asarray(synergy, dtype=float)
@@ -61,14 +62,19 @@ class SharedAutonomyLoop:
         fingers = int(self.joint_finger.max()) + 1
         self._gains = np.full(fingers, constant_gain) if phase is None else np.atleast_1d(np.asarray(phase.gain, dtype=float))
 
-    def tick(self, raw_emg: np.ndarray, tactile: np.ndarray, now: float) -> LoopStep:
+    def tick(self, raw_emg: np.ndarray | None, tactile: np.ndarray, now: float, *, intent: float | None = None) -> LoopStep:
         """One tick at run time ``now`` [s]: the sEMG samples since the last tick (n, 8) and each sensorized finger's
-        tactile reading (fingers, features)."""
-        sigma_db = self.decoder.update(raw_emg, now)
+        tactile reading (fingers, features). ``intent`` replaces the decoded σ_db (a scripted reference instead of
+        an operator, as in the gain analysis of §5.5.4)."""
+        if intent is None:
+            if self.decoder is None or raw_emg is None:
+                raise ValueError("without an intent decoder, every tick needs its intent")
+            sigma_db, sigma = self.decoder.update(raw_emg, now), self.decoder.sigma
+        else:
+            sigma_db = sigma = float(intent)
         if self.phase is not None:
             self._gains = np.atleast_1d(np.asarray(self.phase.update(tactile), dtype=float))
         velocity = self._gains[self.joint_finger] * self.synergy * sigma_db
         strength = grip_strength(tactile[self.reference_finger])
         under, over = self.feedback.duties(strength)
-        return LoopStep(velocity, (pwm_on(under, now), pwm_on(over, now)), strength, self.decoder.sigma, sigma_db,
-                        self._gains.copy())
+        return LoopStep(velocity, (pwm_on(under, now), pwm_on(over, now)), strength, sigma, sigma_db, self._gains.copy())

@@ -44,3 +44,13 @@ def test_the_constant_gain_baseline_runs_the_same_trial() -> None:
     result = fixed_object_trial("ar10", SUBJECT, 1.5, constant_gain=4.0, seed=3, timeout=30.0, record=True)
     assert np.all(result.trace["gain"] == 4.0)
     assert result.overshoot > 0  # the fast closure passes the target
+
+
+def test_a_constant_speed_reference_replaces_the_operator(thumb_index_middle: list) -> None:
+    """The §5.5.4 set-up: no operator, σ = 0.1 toward the band; the grip gets there and holds without overshooting."""
+    result = fixed_object_trial("ar10", None, 1.0, models=thumb_index_middle, gains=evenly_spaced_gains(0.1, 2.0, 3),
+                                reference_speed=0.1, record=True)
+    assert result.success and result.overshoot < 0.1
+    assert set(np.round(np.abs(result.trace["sigma"]), 6)) <= {0.0, 0.1}
+    with pytest.raises(ValueError, match="a subject or a reference speed"):
+        fixed_object_trial("ar10", None, 1.0)
