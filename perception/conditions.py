@@ -28,6 +28,7 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from tactree.context import RunContext
 from tactree.perception.tactile_indicator import TRAIL_SPAN
+from tactree.perception.vibrotactile import grip_strength
 from tactree.registry import ConditionInfo, GuardResult
 from tactree.trees.telemetry import finger_topic, proximity_topic, tactile_topic, wrench_topic
 from tactree.trees.units import Duration, Force, LengthMM
@@ -69,11 +70,13 @@ class _Quantity:
         return f"{x * self.scale:.{self.digits}f} {self.unit}"
 
 
-def _judge(ctx: RunContext, p: _Tuned, q: _Quantity, value: float | None, threshold: float, *, rising: bool, ok_if_crossed: bool) -> GuardResult:
+def _judge(ctx: RunContext, p: _Tuned, q: _Quantity, value: float | None, threshold: float, *, rising: bool, ok_if_crossed: bool,
+           start: bool | None = None) -> GuardResult:
     """The verdict on ``value`` against ``threshold`` (``rising``: crossed at ``value ≥ threshold``,
-    else at ``value ≤ threshold``) after the guard's hysteresis and debounce, with its sentence."""
+    else at ``value ≤ threshold``) after the guard's hysteresis and debounce, with its sentence; ``start`` is a
+    fresh guard's crossing state (``None``: as it sees it)."""
     debounce, hysteresis = p.debounce, p.hysteresis
-    c = ctx.perception.crossing(p, value, threshold, rising=rising, debounce=debounce, hysteresis=hysteresis)
+    c = ctx.perception.crossing(p, value, threshold, rising=rising, debounce=debounce, hysteresis=hysteresis, start=start)
     if value is None:
         text = f"{q.label}: nothing in range"
     else:
@@ -159,6 +162,45 @@ def no_slip(p: Slip, ctx: RunContext) -> GuardResult:
     return _slip(p, ctx, ok_if_slipping=False)
 
 
+class GripForceBelow(_Params):
+    hand: str = Field("hand", description="hand whose grip strength is read")
+    finger: Annotated[int, Field(ge=0, description="sensorized finger of reference (0: the AR10's thumb, the gripper's left pad)")] = 0
+    limit: Annotated[float, Field(gt=0, description="largest admissible grip strength [N or V]")] = 3.0
+    debounce: Debounce = 0.0
+    hysteresis: Annotated[float, Field(ge=0, description=HYSTERESIS)] = 0.0
+
+
+def _grip(ctx: RunContext, hand: str, finger: int) -> tuple[float, _Quantity]:
+    """The grip strength of one finger (Eq. 5.13–5.14) and how to write it (N for forces, V for taxels)."""
+    device = ctx.backend.hands[hand]
+    return grip_strength(device.tactile()[finger]), _Quantity("grip strength", "N" if device.features == 3 else "V", digits=2)
+
+
+def grip_force_below(p: GripForceBelow, ctx: RunContext) -> GuardResult:
+    value, q = _grip(ctx, p.hand, p.finger)
+    return _judge(ctx, p, q, value, p.limit, rising=True, ok_if_crossed=False)
+
+
+class GripForceInBand(_Params):
+    hand: str = Field("hand", description="hand whose grip strength is read")
+    finger: Annotated[int, Field(ge=0, description="sensorized finger of reference (0: the AR10's thumb, the gripper's left pad)")] = 0
+    target: Annotated[float, Field(gt=0, description="grip strength to hold [N or V]")]
+    tolerance: Annotated[float, Field(gt=0, description="half-width of the band")] = 0.1
+    hold: Annotated[Duration, Field(ge=0, le=60, description="how long the grip must stay in the band")] = 5.0
+    hysteresis: Annotated[float, Field(ge=0, description=HYSTERESIS)] = 0.0
+
+    @property
+    def debounce(self) -> float:
+        """The band must hold for ``hold`` seconds before the guard says so."""
+        return self.hold
+
+
+def grip_force_in_band(p: GripForceInBand, ctx: RunContext) -> GuardResult:
+    value, q = _grip(ctx, p.hand, p.finger)
+    off = _Quantity(f"grip strength {q(value)}, off {q(p.target)} by", q.unit, digits=2)
+    return _judge(ctx, p, off, abs(value - p.target), p.tolerance, rising=False, ok_if_crossed=True, start=False)
+
+
 _TACTILE = (tactile_topic("{gripper}") + ".indicator",)
 
 CONDITIONS = [
@@ -180,4 +222,8 @@ CONDITIONS = [
     ConditionInfo("no_slip", Slip, no_slip,  # type: ignore[arg-type]
                   "the held part does not slide on the pad (the negation of `slip_detected`, sharing its memory)",
                   watches=_TACTILE),
+    ConditionInfo("grip_force_below", GripForceBelow, grip_force_below,  # type: ignore[arg-type]
+                  "the hand's grip strength (Eq. 5.13–5.14) is below `limit`"),
+    ConditionInfo("grip_force_in_band", GripForceInBand, grip_force_in_band,  # type: ignore[arg-type]
+                  "the hand's grip strength has stayed within `target ± tolerance` for `hold` seconds (§5.4.2)"),
 ]

@@ -103,9 +103,11 @@ class Perception:
         return frame, (found or ContactIndicator()).peek(frame)
 
     def crossing(self, key: Hashable, value: float | None, threshold: float, *, rising: bool, debounce: float = 0.0,
-                 hysteresis: float = 0.0) -> Crossing:
+                 hysteresis: float = 0.0, start: bool | None = None) -> Crossing:
         """Whether ``value`` is past ``threshold`` now, for the guard ``key`` (see the module docstring);
-        ``None`` (no reading) is never past it. A second call at the same stamp returns the first's answer."""
+        ``None`` (no reading) is never past it. A second call at the same stamp returns the first's answer.
+        ``start`` is the verdict a fresh guard starts from (``None``: what it sees), so a guard that must see a
+        value past its threshold for ``debounce`` seconds (a grip held in a band) does not pass at first sight."""
         now = self._world().clock.now()
         self._see(now)
         memory = self._memories.get(key)
@@ -113,7 +115,11 @@ class Perception:
             return memory.result
         beyond = value is not None and (value >= threshold if rising else value <= threshold)
         if memory is None or now - memory.stamp > LAPSE_TICKS * self._tick + 1e-9:
-            result, since = Crossing(beyond, beyond, beyond, 0.0), None
+            initial = beyond if start is None else start
+            since = None if initial == beyond else now
+            if since is not None and debounce <= 1e-9:
+                initial, since = beyond, None
+            result = Crossing(beyond, beyond, initial, 0.0)
         else:
             was = memory.result
             back = threshold - hysteresis if rising else threshold + hysteresis

@@ -63,8 +63,9 @@ class PhaseGain:
     observation per finger (K, D) and returns the K gains; ``gains`` is then one row for all fingers or one per finger.
     """
 
-    def __init__(self, models: PhaseModel | Sequence[PhaseModel], gains: Sequence[float] | np.ndarray, alpha: float = 1.0) -> None:
-        self.forward = ForwardFilter(models)
+    def __init__(self, models: PhaseModel | Sequence[PhaseModel], gains: Sequence[float] | np.ndarray, alpha: float = 1.0,
+                 steps: int = 1) -> None:
+        self.forward = ForwardFilter(models, steps)
         k = np.asarray(gains, dtype=float)
         fingers = len(self.forward.models)
         if k.shape not in ((self.forward.n_states,), (fingers, self.forward.n_states)):

@@ -184,10 +184,14 @@ class ForwardFilter:
     """The running state posterior P(z_t | o_1..t) of a :class:`PhaseModel`, one normalised forward step per sample.
 
     Given several models of one shape (one per finger of a hand), it steps them together on one observation per
-    model: numpy's per-call overhead, which dominates at these sizes, is then paid once for all fingers.
+    model: numpy's per-call overhead, which dominates at these sizes, is then paid once for all fingers. Fed every
+    ``steps``-th sample of the rate the models were trained at (a 50 Hz tick on 100 Hz models: 2), it moves the
+    chain by A^steps per observation.
     """
 
-    def __init__(self, models: PhaseModel | Sequence[PhaseModel]) -> None:
+    def __init__(self, models: PhaseModel | Sequence[PhaseModel], steps: int = 1) -> None:
+        if steps < 1:
+            raise ValueError("a forward step spans at least one of the model's samples")
         self._single = isinstance(models, PhaseModel)
         self.models: list[PhaseModel] = [models] if isinstance(models, PhaseModel) else list(models)
         if not self.models or len({(m.n_states, m.n_features) for m in self.models}) != 1:
@@ -203,7 +207,8 @@ class ForwardFilter:
         constant = -0.5 * np.einsum("kni,kni->kn", means, linear) - 0.5 * np.linalg.slogdet(2 * np.pi * covars)[1]
         self._quadratic = np.concatenate([-0.5 * precision.reshape(*precision.shape[:2], d * d), linear, constant[..., None]],
                                          axis=-1)
-        self._transmat = np.stack([m.transmat for m in self.models])
+        # observations ``steps`` samples apart: the chain moves A^steps between them
+        self._transmat = np.stack([np.linalg.matrix_power(m.transmat, steps) for m in self.models])
         self._start = np.stack([m.startprob for m in self.models])
         self._ones = np.ones((len(self.models), 1))
         self.reset()

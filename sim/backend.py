@@ -101,6 +101,7 @@ class SimBackend(CommandLedger):
             if parts.gun is not None:
                 self.tools["taping_gun"] = TapingGun("taping_gun", parts.gun, self.scene, self.data, self._issue)
         self.cameras = {"board": DepthCamera("board", cell, self.model, self.data, self.noise, f.camera_noise)}
+        self.hands: dict = {}
         self.human = None
         self.truth = GroundTruth(self.scene, self.data)
         self._settle()

@@ -6,6 +6,10 @@ the branches with their wires and warehouse slots (Fig. 3.2a), the connector
 holders (§3.3.4) and the routing clips (§3.3.5), each with a pose on the
 board. Users add a harness variant by writing a new cell file, not Python;
 bad files get the same ``file:line:col`` errors as specs.
+
+A hand cell (thesis ch. 5) has a ``hand:`` section instead of the harness's parts: which hand, the simulated
+operator at its armband, and the trained phase HMMs (files, one per sensorized finger, for each state count),
+which are checked against the hand when the cell is loaded.
 """
 
 from __future__ import annotations
@@ -14,7 +18,7 @@ from pathlib import Path
 from typing import Annotated, Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from tactree import task_specs
 from tactree.backend import Pose
@@ -24,8 +28,8 @@ from tactree.trees.modelcheck import validate_located
 from tactree.trees.source import Located, load_yaml
 from tactree.trees.units import AngleDeg, Force, Length
 
-__all__ = ["PoseSpec", "ConnectorType", "Branch", "Holder", "Clip", "ArmMount", "WireModel", "CameraSpec", "SimSettings", "Cell",
-           "load_cell", "DEFAULT_CELL"]
+__all__ = ["PoseSpec", "ConnectorType", "Branch", "Holder", "Clip", "ArmMount", "WireModel", "CameraSpec", "SimSettings", "PhaseModelSet", "HandSetup",
+           "Cell", "load_cell", "DEFAULT_CELL"]
 
 DEFAULT_CELL = Path(task_specs.__file__).resolve().parent / "cells" / "harness_3branch.yaml"
 """The thesis's three-branch automotive harness cell (MO6, LU11, LU10)."""
@@ -138,22 +142,52 @@ class SimSettings(_Strict):
     fidelity: Literal["fast", "high"] = "fast"
 
 
+class PhaseModelSet(_Strict):
+    """One trained phase model per sensorized finger, all with ``states`` states."""
+
+    states: Annotated[int, Field(ge=1, le=12)]
+    files: list[str] = Field(description="one phase-model file per sensorized finger, in the hand's finger order, relative to the cell file")
+
+
+class HandSetup(_Strict):
+    """The hand of a hand cell, its operator and its trained phase models."""
+
+    kind: Literal["ar10", "gripper"] = Field(description="the AR10-like hand with a hung ball, or the parallel gripper with a cylinder")
+    subject: Annotated[int, Field(ge=0, description="the simulated operator: index among draw_subjects(subjects, subjects_seed)")] = 0
+    subjects: Annotated[int, Field(ge=1)] = 10
+    subjects_seed: int = 0
+    phase_models: list[PhaseModelSet] = []
+    emg_dropouts: list[tuple[float, float]] = Field(default_factory=list, description="run-time windows [start, end] (s) "
+                                                    "in which the armband's stream is out (a fault to test against)")
+
+    def models_for(self, states: int) -> list[str] | None:
+        """The files of the ``states``-state models, or ``None``."""
+        return next((m.files for m in self.phase_models if m.states == states), None)
+
+
 class Cell(_Strict):
-    """A validated cell description."""
+    """A validated cell description: a harness cell (board, connectors, branches, holders, clips) or a hand cell."""
 
     tactree_cell: Literal[1]
     name: str
-    board: Board
-    connector_types: dict[str, ConnectorType]
-    branches: dict[str, Branch]
-    holders: dict[str, Holder]
-    clips: dict[str, Clip]
+    board: Board | None = None
+    connector_types: dict[str, ConnectorType] = {}
+    branches: dict[str, Branch] = {}
+    holders: dict[str, Holder] = {}
+    clips: dict[str, Clip] = {}
+    hand: HandSetup | None = None
     arms: dict[str, ArmMount] = {}
     wire: WireModel = WireModel()
     camera: CameraSpec = CameraSpec()
     sim: SimSettings = SimSettings()
     faults: SimFaults | None = Field(None, description="default uncertainty of this cell in simulation")
     source: str = ""
+
+    @model_validator(mode="after")
+    def _harness_or_hand(self) -> Cell:
+        if self.hand is None and self.board is None:
+            raise ValueError("a cell needs a `board` (a harness cell) or a `hand` (a hand cell)")
+        return self
 
     def connector(self, branch: str) -> ConnectorType:
         return self.connector_types[self.branches[branch].connector_type]
@@ -191,7 +225,40 @@ def load_cell(path: Path, diags: Diagnostics, shown_as: str | None = None) -> Ce
     cell = validate_located(Cell, node, diags, "", data=data)
     if cell is not None and not _check_references(cell, node, diags):
         return None
+    if cell is not None and cell.hand is not None:
+        return _with_phase_models(cell, path, node, diags)
     return cell
+
+
+def _with_phase_models(cell: Cell, path: Path, node: Located, diags: Diagnostics) -> Cell | None:
+    """Resolve the hand's phase-model files next to the cell file and check each fits the hand: one per sensorized
+    finger, observing what its sensor gives, with as many states as its entry says."""
+    from tactree.errors import SpecError
+    from tactree.perception.phase_model_file import load_phase_model
+    from tactree.sim.hands import SENSED, features_of
+
+    hand = cell.hand
+    assert hand is not None
+    entries = node.value["hand"].value.get("phase_models")
+    fingers = SENSED[hand.kind]
+    resolved = []
+    before = len(diags.items)
+    for i, entry in enumerate(hand.phase_models):
+        where = entries.value[i].loc if isinstance(entries, Located) and isinstance(entries.value, list) else node.loc
+        if len(entry.files) != len(fingers):
+            diags.error(where, f"hand.phase_models[{i}].files", f"{len(entry.files)} files for the {len(fingers)} sensorized "
+                        f"fingers of the {hand.kind} ({', '.join(fingers)})")
+            continue
+        files = [str((path.parent / f).resolve()) for f in entry.files]
+        for file in files:
+            try:
+                load_phase_model(Path(file), features=features_of(hand.kind), gains=entry.states)
+            except SpecError as exc:
+                diags.items.extend(exc.diagnostics)
+        resolved.append(entry.model_copy(update={"files": files}))
+    if len(diags.items) > before:
+        return None
+    return cell.model_copy(update={"hand": hand.model_copy(update={"phase_models": resolved})})
 
 
 def _check_references(cell: Cell, node: Located, diags: Diagnostics) -> bool:
@@ -200,6 +267,8 @@ def _check_references(cell: Cell, node: Located, diags: Diagnostics) -> bool:
     ok = True
     refs = (("branches", "connector_type", cell.connector_types, "connector type"), ("holders", "branch", cell.branches, "branch"))
     for section, key, known, noun in refs:
+        if section not in node.value:
+            continue
         for name, entry in node.value[section].value.items():
             ref = entry.value[key]
             if ref.value not in known:

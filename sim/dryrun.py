@@ -304,6 +304,7 @@ class DryrunBackend(CommandLedger):
         self.grippers = {"left": DryrunGripper(self, "left", left)}
         self.tools = {"taping_gun": DryrunTool(self, "taping_gun")}
         self.cameras = {"board": DryrunCamera("board", self.cell)}
+        self.hands: dict = {}
         self.human = None
 
     def _issue(self, cmd: Command) -> Command:

@@ -25,7 +25,7 @@ from typing import Literal
 import mujoco
 import numpy as np
 
-__all__ = ["HandKind", "HandRig", "build_hand", "AR10_OPEN", "AR10_CLOSED", "GRIPPER_OPEN", "GRIPPER_CLOSED",
+__all__ = ["HandKind", "HandRig", "build_hand", "features_of", "joint_fingers", "FINGERS", "SENSED", "AR10_OPEN", "AR10_CLOSED", "GRIPPER_OPEN", "GRIPPER_CLOSED",
            "SENSOR_RANGE", "FORCE_NOISE", "TAXEL_NOISE"]
 
 HandKind = Literal["ar10", "gripper"]
@@ -71,6 +71,18 @@ FINGERS = {"ar10": ("thumb", "index", "middle", "ring", "little"), "gripper": ("
 SENSED = {"ar10": ("thumb", "index", "middle"), "gripper": ("left", "right")}
 
 
+def joint_fingers(kind: HandKind) -> np.ndarray:
+    """For each joint, the sensorized finger whose gain it takes (unsensed fingers take the last sensorized one's)."""
+    sensed = SENSED[kind]
+    joints_per_finger = 2 if kind == "ar10" else 1
+    return np.repeat([sensed.index(f) if f in sensed else len(sensed) - 1 for f in FINGERS[kind]], joints_per_finger)
+
+
+def features_of(kind: HandKind) -> int:
+    """Tactile channels per sensorized finger: 3 forces (AR10), 25 taxels (gripper)."""
+    return 3 if kind == "ar10" else _TAXELS * _TAXELS
+
+
 @dataclass
 class HandRig:
     """A hand and its object in MuJoCo. Positions and velocities are in the device's units: servo units (AR10)
@@ -110,9 +122,14 @@ class HandRig:
         return np.full(self.joints, self.open_units - self.closed_units)
 
     @property
+    def joint_fingers(self) -> np.ndarray:
+        """For each joint, the sensorized finger whose gain drives it."""
+        return joint_fingers(self.kind)
+
+    @property
     def features(self) -> int:
         """Tactile channels per sensorized finger: 3 forces (AR10), 25 taxels (gripper)."""
-        return 3 if self.kind == "ar10" else _TAXELS * _TAXELS
+        return features_of(self.kind)
 
     def closure(self) -> np.ndarray:
         """The set-points as closure, 0 (open) to 1 (closed), per joint."""

@@ -19,11 +19,11 @@ from tactree.perception.phase_gain import PhaseGain, ProbabilityFilter
 from tactree.perception.phase_hmm import PhaseModel
 from tactree.perception.semg import EmgProcessor
 from tactree.perception.vibrotactile import BandEncoding
-from tactree.sim.hands import FINGERS, SENSED, HandKind, build_hand
+from tactree.sim.hands import HandKind, build_hand
 from tactree.sim.operator import SimulatedOperator, Subject
 from tactree.skills.shared_autonomy import SharedAutonomyLoop
 
-__all__ = ["TrialResult", "fixed_object_trial", "joint_fingers", "TICK", "HOLD_TIME", "PROBABILITY_CUTOFF"]
+__all__ = ["TrialResult", "fixed_object_trial", "TICK", "HOLD_TIME", "PROBABILITY_CUTOFF"]
 
 TICK = 0.01
 """Loop period [s] (the rate the HMMs' training data were recorded at)."""
@@ -44,13 +44,6 @@ class TrialResult:
     """M_e = ∫|σ| dt."""
     trace: dict[str, np.ndarray] = field(default_factory=dict)
     """Per tick (when recorded): ``t``, ``strength``, ``sigma``, ``gain`` (reference finger)."""
-
-
-def joint_fingers(kind: HandKind) -> np.ndarray:
-    """For each joint, the sensorized finger whose gain it takes (unsensed fingers take the last sensorized one's)."""
-    sensed = SENSED[kind]
-    joints_per_finger = 2 if kind == "ar10" else 1
-    return np.repeat([sensed.index(f) if f in sensed else len(sensed) - 1 for f in FINGERS[kind]], joints_per_finger)
 
 
 def fixed_object_trial(kind: HandKind, subject: Subject | None, target: float, *, models: Sequence[PhaseModel] | None = None,
@@ -74,7 +67,7 @@ def fixed_object_trial(kind: HandKind, subject: Subject | None, target: float, *
             raise ValueError("phase models need their gains")
         phase = PhaseGain(list(models), gains, alpha=ProbabilityFilter.with_cutoff(PROBABILITY_CUTOFF, 1 / TICK).alpha)
     band = BandEncoding(target)
-    loop = SharedAutonomyLoop(decoder, rig.synergy, joint_fingers(kind), band, phase=phase, constant_gain=constant_gain)
+    loop = SharedAutonomyLoop(decoder, rig.synergy, rig.joint_fingers, band, phase=phase, constant_gain=constant_gain)
     motors = (False, False)
     t, effort, overshoot, inside_since, strength = 0.0, 0.0, -np.inf, None, 0.0
     trace: dict[str, list[float]] = {"t": [], "strength": [], "sigma": [], "gain": []}

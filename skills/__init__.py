@@ -1,4 +1,4 @@
-"""Reusable manipulation skills, one module each (the thesis's PC, G, S, R, PD, T and generic motions)."""
+"""Reusable manipulation skills, one module each (the thesis's PC, G, S, R, PD, T, generic motions, and HITL grasping)."""
 
 from __future__ import annotations
 
@@ -18,6 +18,7 @@ BUILTIN_SKILL_MODULES = (
     "gripper",
     "release",
     "wait",
+    "grasp_hmm_gain",
 )
 
 

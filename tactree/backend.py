@@ -1,7 +1,8 @@
 """The backend interface: the only way a skill touches the world.
 
 A backend offers arms, grippers (with tactile and proximity sensing), tools,
-cameras, an optional human interface and a clock, as typed protocols. Every
+cameras, hands driven in joint velocity (thesis ch. 5), an optional human
+interface and a clock, as typed protocols. Every
 motion or actuation is a non-blocking *command*: the call returns a
 :class:`Command` at once, the skill polls it on later ticks, and cancels it
 when halted. In simulation :meth:`Backend.step` advances the world by one
@@ -33,6 +34,7 @@ __all__ = [
     "Gripper",
     "Tool",
     "Camera",
+    "Hand",
     "HumanInterface",
     "Backend",
 ]
@@ -171,11 +173,41 @@ class Camera(Protocol):
         ...
 
 
+class Hand(Protocol):
+    """A robotic hand or gripper driven in joint velocity through the synergy law (thesis §5.3.2)."""
+
+    name: str
+    fingers: tuple[str, ...]
+    """The sensorized fingers, in the order :meth:`tactile` returns them."""
+    features: int
+    """Tactile channels per sensorized finger (3 forces, or 25 taxels)."""
+    synergy: np.ndarray
+    """S_G: open minus closed pose per joint [device units] (Eq. 5.7)."""
+    joint_fingers: np.ndarray
+    """For each joint, the sensorized finger whose gain drives it."""
+
+    def tactile(self) -> np.ndarray:
+        """Each sensorized finger's reading, shape (fingers, features) [N or V]."""
+        ...
+    def set_velocity(self, velocity: np.ndarray) -> None:
+        """Drive every joint at ``velocity`` [device units/s] until told otherwise."""
+        ...
+    def stop(self) -> None:
+        """Hold every joint where it is (velocity zero)."""
+        ...
+
+
 class HumanInterface(Protocol):
     def emg(self) -> np.ndarray:
-        """The latest sEMG window, shape (samples, channels)."""
+        """The sEMG samples that arrived since the last call, shape (samples, channels); none while the stream is out."""
         ...
-    def vibrate(self, pattern: str, intensity: float) -> Command: ...
+    def calibration(self) -> tuple[np.ndarray, np.ndarray]:
+        """A cued calibration recording (the user opens and closes on cue, §5.4.1): raw sEMG (samples, channels) and
+        the cue shown at each sample (``rest``, ``open``, ``close``)."""
+        ...
+    def vibrate(self, pattern: str, intensity: float) -> Command:
+        """Run vibration motor ``pattern`` at duty ``intensity`` ∈ [0, 1] of its 0.5 s PWM until changed."""
+        ...
     def stop(self) -> None: ...
 
 
@@ -189,6 +221,7 @@ class Backend(Protocol):
     grippers: Mapping[str, Gripper]
     tools: Mapping[str, Tool]
     cameras: Mapping[str, Camera]
+    hands: Mapping[str, Hand]
     human: HumanInterface | None
 
     def step(self, dt: float) -> None:

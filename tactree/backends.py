@@ -28,6 +28,8 @@ DEFAULT_BACKEND: BackendName = "sim"
 def create_backend(name: str, spec: Spec, seed: int | None = None, faults: Located | None = None) -> Backend:
     """A fresh backend for ``spec``'s cell with faults applied: ``faults`` (a ``--faults`` file) over the spec's, over the cell's."""
     block = faults if faults is not None else spec.faults
+    if spec.cell.hand is not None:
+        return _hand_backend(name, spec, seed, block)
     if name == "dryrun":
         from tactree.sim.dryrun import DryrunBackend, DryrunFaults
 
@@ -49,6 +51,17 @@ def create_backend(name: str, spec: Spec, seed: int | None = None, faults: Locat
             raise BackendError("backend `ros2` needs ROS 2 Jazzy's `rclpy`, which is not installed here") from exc
         raise BackendError("backend `ros2`: the ROS 2 mapping of the backend interface is not in this release yet")
     raise BackendError(f"unknown backend `{name}`; choose one of {', '.join(BACKENDS)}")
+
+
+def _hand_backend(name: str, spec: Spec, seed: int | None, block: Located | None) -> Backend:
+    """The backend of a hand cell: only ``sim`` has hands, and a hand cell takes no faults yet."""
+    if name != "sim":
+        raise BackendError(f"cell `{spec.cell.name}` is a hand cell: only backend `sim` simulates its hand and operator")
+    if block is not None:
+        raise BackendError(f"cell `{spec.cell.name}` is a hand cell, which takes no `faults` yet")
+    from tactree.sim.hand_backend import HandBackend
+
+    return HandBackend(spec.cell, seed)  # type: ignore[return-value]
 
 
 def _check_shift_targets(known: set[str], faults: SimFaults | None, block: Located | None) -> None:

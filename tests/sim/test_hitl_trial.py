@@ -10,7 +10,8 @@ import pytest
 from tactree.perception.phase_gain import evenly_spaced_gains
 from tactree.perception.phase_hmm import train_phase_model
 from tactree.sim.grasp_dataset import grasp_dataset
-from tactree.sim.hitl_trial import HOLD_TIME, fixed_object_trial, joint_fingers
+from tactree.sim.hands import joint_fingers
+from tactree.sim.hitl_trial import HOLD_TIME, fixed_object_trial
 from tactree.sim.operator import draw_subjects
 
 SUBJECT = draw_subjects(10, seed=0)[2]

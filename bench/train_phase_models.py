@@ -1,0 +1,40 @@
+"""Train the phase HMMs the shipped hand cells use (thesis §5.4.2) and write them as phase-model files.
+
+For each hand, the 40-grasp data set is recorded in the simulation and one model per sensorized finger is fitted
+for 2, 3 and 4 states on all of it (the models the experiments run with; `bench/hmm_generalization.py` is the
+cross-validation of Table 5.1). The files land in ``task_specs/models/`` as ``<hand>_<states>_<finger>.json``.
+
+    .venv/bin/python bench/train_phase_models.py [--out task_specs/models]     # ≈ 2 min
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from tactree.perception.phase_hmm import train_phase_model
+from tactree.perception.phase_model_file import PhaseModelFile, save_phase_model
+from tactree.sim.grasp_dataset import RATE, grasp_dataset
+
+OBSERVATION = {"ar10": ["fx", "fy", "fz"], "gripper": [f"taxel{i}" for i in range(25)]}
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--out", type=Path, default=Path("task_specs/models"))
+    parser.add_argument("--seed", type=int, default=0)
+    args = parser.parse_args()
+    args.out.mkdir(parents=True, exist_ok=True)
+    for kind in ("ar10", "gripper"):
+        grasps = grasp_dataset(kind, args.seed)  # type: ignore[arg-type]
+        for states in (2, 3, 4):
+            for f, finger in enumerate(grasps[0].fingers):
+                model = train_phase_model([g.tactile[:, f] for g in grasps], states, seed=args.seed)
+                path = args.out / f"{kind}_{states}_{finger}.json"
+                save_phase_model(path, PhaseModelFile(model, kind, finger, OBSERVATION[kind],
+                                                      {"rate": RATE, "dataset": f"grasp_dataset({kind!r}, seed={args.seed})"}))
+                print(f"wrote {path}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,135 @@
+"""The ``sim`` backend of a hand cell (thesis ch. 5): one simulated hand with its object (:mod:`tactree.sim.hands`) and
+the simulated operator at the armband (:mod:`tactree.sim.operator`) behind the human interface.
+
+Each :meth:`HandBackend.step` moves the hand's set-points at the velocity last set, steps the physics, and lets the
+operator live through the same time: they feel the motors as they vibrate and produce the sEMG that the next
+:meth:`OperatorInterface.emg` returns. The motors run their 0.5 s PWM at the duty last set by
+:meth:`OperatorInterface.vibrate`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from tactree.backend import Command, CommandStatus
+from tactree.perception.vibrotactile import pwm_on
+from tactree.sim.cell_description import Cell
+from tactree.sim.hands import HandRig, build_hand
+from tactree.sim.operator import SimulatedOperator, draw_subjects
+
+__all__ = ["HandBackend", "SimHand", "OperatorInterface", "MOTORS"]
+
+MOTORS = ("under", "over")
+"""The vibration motors of the band encoding: under the band, over it (§5.4.2)."""
+
+
+class _Clock:
+    def __init__(self) -> None:
+        self.t = 0.0
+
+    def now(self) -> float:
+        return self.t
+
+
+class SimHand:
+    """The :class:`~tactree.backend.Hand` of the simulation."""
+
+    def __init__(self, name: str, rig: HandRig) -> None:
+        self.name = name
+        self.rig = rig
+        self.fingers = rig.fingers
+        self.features = rig.features
+        self.synergy = rig.synergy
+        self.joint_fingers = rig.joint_fingers
+        self.velocity = np.zeros(rig.joints)
+
+    def tactile(self) -> np.ndarray:
+        return self.rig.tactile()
+
+    def set_velocity(self, velocity: np.ndarray) -> None:
+        v = np.asarray(velocity, dtype=float)
+        if v.shape != self.velocity.shape or not np.all(np.isfinite(v)):
+            raise ValueError(f"a hand velocity is {self.velocity.size} finite numbers, got {v.shape}")
+        self.velocity = v
+
+    def stop(self) -> None:
+        self.velocity = np.zeros_like(self.velocity)
+        self.rig.hold()
+
+
+class OperatorInterface:
+    """The :class:`~tactree.backend.HumanInterface` of the simulation: a simulated operator at the armband."""
+
+    def __init__(self, operator: SimulatedOperator, dropouts: list[tuple[float, float]] | None = None) -> None:
+        self.operator = operator
+        self.dropouts = list(dropouts or [])
+        """Run-time windows in which the stream is out: the operator lives on, their samples are lost."""
+        self.duty = dict.fromkeys(MOTORS, 0.0)
+        self._pending: list[np.ndarray] = []
+
+    def emg(self) -> np.ndarray:
+        samples = np.concatenate(self._pending) if self._pending else np.zeros((0, self.operator.subject.armband.channels))
+        self._pending = []
+        return samples
+
+    def calibration(self) -> tuple[np.ndarray, np.ndarray]:
+        return self.operator.calibration()
+
+    def vibrate(self, pattern: str, intensity: float) -> Command:
+        if pattern not in self.duty:
+            raise ValueError(f"unknown vibration pattern `{pattern}`; choose one of {', '.join(MOTORS)}")
+        self.duty[pattern] = float(np.clip(intensity, 0.0, 1.0))
+        return Command("human", "vibrate", CommandStatus.SUCCEEDED)
+
+    def stop(self) -> None:
+        self.duty = dict.fromkeys(MOTORS, 0.0)
+
+    def live(self, t: float, dt: float) -> None:
+        """Let the operator live ``dt`` seconds from ``t``, feeling the motors as they run."""
+        on = [pwm_on(self.duty[m], t) for m in MOTORS]
+        samples = self.operator.emg(dt, on)
+        if not any(start <= t < end for start, end in self.dropouts):
+            self._pending.append(samples)
+
+
+class HandBackend:
+    """A hand cell in MuJoCo with its simulated operator."""
+
+    name = "sim"
+
+    def __init__(self, cell: Cell, seed: int | None = None) -> None:
+        if cell.hand is None:
+            raise ValueError(f"cell `{cell.name}` has no hand")
+        setup = cell.hand
+        self.cell = cell
+        self.seed = 0 if seed is None else int(seed)
+        self.clock = _Clock()
+        rig = build_hand(setup.kind, self.seed)
+        subjects = draw_subjects(setup.subjects, setup.subjects_seed)
+        if setup.subject >= len(subjects):
+            raise ValueError(f"subject {setup.subject} of {len(subjects)}")
+        self.hands = {"hand": SimHand("hand", rig)}
+        self.human = OperatorInterface(SimulatedOperator(subjects[setup.subject], np.random.default_rng([self.seed, 1])),
+                                       setup.emg_dropouts)
+        self.arms: dict = {}
+        self.grippers: dict = {}
+        self.tools: dict = {}
+        self.cameras: dict = {}
+
+    def step(self, dt: float) -> None:
+        hand = self.hands["hand"]
+        hand.rig.command_velocity(hand.velocity, dt)
+        hand.rig.step(dt)
+        self.human.live(self.clock.t, dt)
+        self.clock.t += dt
+
+    def active_commands(self) -> list[Command]:
+        return []
+
+    def stop_all(self) -> None:
+        for hand in self.hands.values():
+            hand.stop()
+        self.human.stop()
+
+    def close(self) -> None:
+        self.stop_all()

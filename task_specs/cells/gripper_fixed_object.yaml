@@ -1,0 +1,15 @@
+# A hand cell of thesis ch. 5 (§5.4.1): the simulated gripper with a 3 cm plastic cylinder held at a fixed place,
+# and simulated operator 0 of 10 (sim/operator.py) at the armband. The phase HMMs were trained on the
+# 40-grasp data set of §5.4.2 recorded in the simulation (bench/train_phase_models.py).
+tactree_cell: 1
+name: gripper_fixed_object
+hand:
+  kind: gripper
+  subject: 0
+  phase_models:
+    - states: 2
+      files: [../models/gripper_2_left.json, ../models/gripper_2_right.json]
+    - states: 3
+      files: [../models/gripper_3_left.json, ../models/gripper_3_right.json]
+    - states: 4
+      files: [../models/gripper_4_left.json, ../models/gripper_4_right.json]
