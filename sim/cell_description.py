@@ -226,19 +226,17 @@ def load_cell(path: Path, diags: Diagnostics, shown_as: str | None = None) -> Ce
     if cell is not None and not _check_references(cell, node, diags):
         return None
     if cell is not None and cell.hand is not None:
-        return _with_phase_models(cell, path, node, diags)
+        return _with_phase_models(cell, cell.hand, path, node, diags)
     return cell
 
 
-def _with_phase_models(cell: Cell, path: Path, node: Located, diags: Diagnostics) -> Cell | None:
+def _with_phase_models(cell: Cell, hand: HandSetup, path: Path, node: Located, diags: Diagnostics) -> Cell | None:
     """Resolve the hand's phase-model files next to the cell file and check each fits the hand: one per sensorized
     finger, observing what its sensor gives, with as many states as its entry says."""
     from tactree.errors import SpecError
     from tactree.perception.phase_model_file import load_phase_model
     from tactree.sim.hands import SENSED, features_of
 
-    hand = cell.hand
-    assert hand is not None
     entries = node.value["hand"].value.get("phase_models")
     fingers = SENSED[hand.kind]
     resolved = []

@@ -20,6 +20,7 @@ from typing import Annotated, Literal
 
 from pydantic import Field
 
+from tactree.backend import Hand
 from tactree.perception.intent_decoder import IntentDecoder
 from tactree.perception.muscle_synergy import calibrate
 from tactree.perception.phase_gain import PhaseGain, ProbabilityFilter, evenly_spaced_gains
@@ -58,7 +59,7 @@ class GraspHmmGain(SkillBehaviour):
     def stop_devices(self) -> None:
         """Hold the hand where it is and silence the motors."""
         backend = self.ctx.backend
-        if self.params is not None and self.params.hand in getattr(backend, "hands", {}):
+        if self.params is not None and self.params.hand in backend.hands:
             backend.hands[self.params.hand].stop()
         if backend.human is not None:
             backend.human.stop()
@@ -66,7 +67,7 @@ class GraspHmmGain(SkillBehaviour):
     def program(self) -> Program:
         p = self.params
         backend = self.ctx.backend
-        hands = getattr(backend, "hands", {})
+        hands = backend.hands
         if p.hand not in hands:
             self.fail(f"no hand `{p.hand}` in this cell" + (f" (it has {', '.join(hands)})" if hands else " (it has none)"))
         if p.k_min > p.k_max:
@@ -102,14 +103,14 @@ class GraspHmmGain(SkillBehaviour):
                         f"(peak {peak:.2f}, {p.controller}{'' if phase is None else f', {p.states} states'}){dropped}")
             yield None
 
-    def _phase(self, hand: object, period: float) -> PhaseGain:
+    def _phase(self, hand: Hand, period: float) -> PhaseGain:
         p = self.params
         setup = self.ctx.cell.hand
         files = None if setup is None else setup.models_for(p.states)
         if files is None:
             have = sorted(m.states for m in setup.phase_models) if setup is not None else []
             self.fail(f"the cell has no {p.states}-state phase models" + (f" (it has {have})" if have else ""))
-        entries = [load_phase_model(Path(f), features=hand.features, gains=p.states) for f in files]  # type: ignore[attr-defined]
+        entries = [load_phase_model(Path(f), features=hand.features, gains=p.states) for f in files]
         rate = float(entries[0].notes.get("rate", MODEL_RATE))
         steps = round(period * rate)
         if steps < 1 or abs(period * rate - steps) > 0.01:
