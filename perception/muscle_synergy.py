@@ -23,7 +23,6 @@ from dataclasses import dataclass
 from typing import Literal
 
 import numpy as np
-from sklearn.decomposition import NMF
 
 __all__ = ["Cue", "MuscleSynergy", "calibrate", "deadband", "NORMALISED_SPAN"]
 
@@ -77,6 +76,8 @@ def calibrate(rms: np.ndarray, cues: np.ndarray, *, seed: int = 0) -> MuscleSyne
     opening, closing = labels == "open", labels == "close"
     if not opening.any() or not closing.any():
         raise ValueError("a calibration needs both 'open' and 'close' samples")
+    from sklearn.decomposition import NMF  # imported here: scikit-learn takes 1.5 s to import, and only calibration needs it
+
     model = NMF(n_components=2, init="nndsvda", max_iter=2000, random_state=seed)
     model.fit(np.maximum(e, 0.0))
     matrix = model.components_.T  # channels × 2, in NMF's order and scale

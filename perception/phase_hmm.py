@@ -19,9 +19,12 @@ import logging
 from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cached_property
+from typing import TYPE_CHECKING
 
 import numpy as np
-from hmmlearn.hmm import GaussianHMM
+
+if TYPE_CHECKING:
+    from hmmlearn.hmm import GaussianHMM
 
 __all__ = ["PhaseModel", "model_problems", "sequential_topology", "train_phase_model", "ForwardFilter", "STOCHASTIC_TOLERANCE"]
 
@@ -99,6 +102,8 @@ class PhaseModel:
     @cached_property
     def hmm(self) -> GaussianHMM:
         """The model as an hmmlearn :class:`GaussianHMM` (full covariances)."""
+        from hmmlearn.hmm import GaussianHMM
+
         model = GaussianHMM(n_components=self.n_states, covariance_type="full", init_params="", params="")
         model.startprob_, model.transmat_ = self.startprob, self.transmat
         model.means_, model.covars_ = self.means, self.covars
@@ -149,6 +154,8 @@ def train_phase_model(sequences: Sequence[np.ndarray], n_states: int, *, topolog
     means, covars = _segment_emissions(data, n_states, rng, min_covar) if emissions is None else emissions
     if np.shape(means) != (n_states, d) or np.shape(covars) != (n_states, d, d):
         raise ValueError(f"initial emissions must be {n_states}×{d} means and {n_states}×{d}×{d} covariances")
+    from hmmlearn.hmm import GaussianHMM  # imported here, with scikit-learn under it: 1.5 s, only training and decoding need it
+
     model = GaussianHMM(n_components=n_states, covariance_type="full", init_params="", params="tmc",
                         n_iter=n_iter, tol=1e-3, min_covar=min_covar, random_state=seed)
     model.startprob_ = np.eye(n_states)[start_state]

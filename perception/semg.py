@@ -12,7 +12,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import signal
 
 __all__ = ["EmgChain", "EmgProcessor"]
 
@@ -47,6 +46,8 @@ class EmgChain:
 
     def sos(self) -> np.ndarray:
         """The notch and the high-pass as one cascade of second-order sections."""
+        from scipy import signal  # imported when a chain is built: scipy.signal takes a second to import
+
         b, a = signal.iirnotch(self.notch, self.notch_q, fs=self.rate)
         notch = signal.tf2sos(b, a)
         highpass = signal.butter(self.highpass_order, self.highpass, btype="highpass", fs=self.rate, output="sos")
@@ -65,6 +66,9 @@ class EmgProcessor:
         self.chain = chain or EmgChain()
         self.channels = channels
         self._sos = self.chain.sos()
+        from scipy.signal import sosfilt
+
+        self._sosfilt = sosfilt
         self.reset()
 
     def reset(self) -> None:
@@ -81,7 +85,7 @@ class EmgProcessor:
     def filter(self, raw: np.ndarray) -> np.ndarray:
         """Notch and high-pass a block of raw samples, shape (n, channels); advances the filters' state."""
         block = self._check(raw)
-        out, self._zi = signal.sosfilt(self._sos, block, axis=0, zi=self._zi)
+        out, self._zi = self._sosfilt(self._sos, block, axis=0, zi=self._zi)
         return out
 
     def process(self, raw: np.ndarray) -> np.ndarray:
