@@ -16,8 +16,10 @@ states are the phases of a grasp–release cycle, each with a gain class (§6.3.
 ====  ==================  ======  =====================================================
 
 The transitions follow the cycle free → grasp high → grasp medium → regulation → release medium → release high →
-free, with the regulation state reachable back and forth from its two medium neighbours (the user tightens or
-loosens a held grasp); every other transition is zero and EM keeps it so. The thesis gives the topology as a
+free, and every contact state can also step back to the one before it (the user tightens again while releasing, or
+loosens while grasping, without letting go; grasp high can lose the touch); every other transition is zero and EM
+keeps it so. A strict cycle, tried first, locked the model in "release high" once a user backed off an overshoot
+without opening the hand, and the gain stayed at k_max. The thesis gives the topology as a
 figure (Fig. 6.4) that the text does not spell out: this is our reading of it, stated here. The regions' layout
 follows the text of §6.3.2; their size is set by ``velocity_span`` (the largest |v|) and ``force_span`` (the
 largest force of the data).
@@ -50,7 +52,7 @@ _REGIONS = (
 def grasp_cycle_topology() -> np.ndarray:
     """The allowed transitions of the six states (our reading of Fig. 6.4), shape (6, 6)."""
     allowed = np.eye(6, dtype=bool)
-    for a, b in ((0, 1), (1, 2), (2, 3), (3, 2), (3, 4), (4, 3), (4, 5), (5, 0)):
+    for a, b in ((0, 1), (1, 0), (1, 2), (2, 1), (2, 3), (3, 2), (3, 4), (4, 3), (4, 5), (5, 4), (5, 0)):
         allowed[a, b] = True
     return allowed
 

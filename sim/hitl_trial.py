@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from typing import Literal
 
 import numpy as np
 
@@ -43,13 +44,16 @@ class TrialResult:
     effort: float
     """M_e = ∫|σ| dt."""
     trace: dict[str, np.ndarray] = field(default_factory=dict)
-    """Per tick (when recorded): ``t``, ``strength``, ``sigma``, ``gain`` (reference finger)."""
+    """Per tick (when recorded): ``t``, ``strength``, ``sigma``, ``gain`` and the MAP phase ``state`` of the
+    reference finger (−1 without phase models)."""
 
 
 def fixed_object_trial(kind: HandKind, subject: Subject | None, target: float, *, models: Sequence[PhaseModel] | None = None,
                        gains: np.ndarray | None = None, constant_gain: float = 1.0, seed: int = 0, timeout: float = 60.0,
-                       record: bool = False, reference_speed: float | None = None) -> TrialResult:
-    """Run one trial: the phase models (one per sensorized finger) and their gains, or a constant gain without them.
+                       record: bool = False, reference_speed: float | None = None,
+                       observation: Literal["tactile", "velocity_force"] = "tactile") -> TrialResult:
+    """Run one trial: the phase models (one per sensorized finger) and their gains, or a constant gain without them;
+    ``observation`` says what the models observe (the tactile readings of ch. 5, or ch. 6's [v, ‖T‖]).
 
     With ``reference_speed`` the subject is replaced by the constant speed reference of §5.5.4: the intent is
     −reference_speed (closing) while the grip is under the band, +reference_speed over it and 0 inside."""
@@ -67,10 +71,11 @@ def fixed_object_trial(kind: HandKind, subject: Subject | None, target: float, *
             raise ValueError("phase models need their gains")
         phase = PhaseGain(list(models), gains, alpha=ProbabilityFilter.with_cutoff(PROBABILITY_CUTOFF, 1 / TICK).alpha)
     band = BandEncoding(target)
-    loop = SharedAutonomyLoop(decoder, rig.synergy, rig.joint_fingers, band, phase=phase, constant_gain=constant_gain)
+    loop = SharedAutonomyLoop(decoder, rig.synergy, rig.joint_fingers, band, phase=phase, constant_gain=constant_gain,
+                              observation=observation)
     motors = (False, False)
     t, effort, overshoot, inside_since, strength = 0.0, 0.0, -np.inf, None, 0.0
-    trace: dict[str, list[float]] = {"t": [], "strength": [], "sigma": [], "gain": []}
+    trace: dict[str, list[float]] = {"t": [], "strength": [], "sigma": [], "gain": [], "state": []}
     while t < timeout:
         if operator is None:
             under, over = band.duties(strength)
@@ -85,7 +90,10 @@ def fixed_object_trial(kind: HandKind, subject: Subject | None, target: float, *
         effort += abs(step.sigma) * TICK
         overshoot = max(overshoot, step.strength - target)
         if record:
-            for key, value in (("t", t), ("strength", step.strength), ("sigma", step.sigma), ("gain", float(step.gains[0]))):
+            posterior = None if phase is None else phase.forward.posterior
+            state = -1 if posterior is None else int(np.argmax(np.atleast_2d(posterior)[0]))
+            for key, value in (("t", t), ("strength", step.strength), ("sigma", step.sigma), ("gain", float(step.gains[0])),
+                               ("state", state)):
                 trace[key].append(value)
         inside_since = (inside_since if inside_since is not None else t) if band.inside(step.strength) else None
         if inside_since is not None and t - inside_since >= HOLD_TIME - 1e-9:

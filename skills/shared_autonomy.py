@@ -3,7 +3,8 @@ phase posteriors → synergy joint velocities → tactile → grip-strength esti
 
 * Intent: :class:`~tactree.perception.intent_decoder.IntentDecoder` (Eq. 5.11–5.12), zero while the stream is out.
 * Gains: λ_i from each sensorized finger's phase HMM (Eq. 5.3, filtered by Eq. 5.9), or one constant gain (the
-  thesis's baseline, ``phase=None``). Fingers without a sensor (the AR10's ring and little) take the gain of the
+  thesis's baseline, ``phase=None``). The HMMs observe the tactile readings (ch. 5) or the velocity–force pair
+  [v, ‖T‖] of ch. 6 (``observation="velocity_force"``, Eq. 6.7–6.9). Fingers without a sensor (the AR10's ring and little) take the gain of the
   last sensorized one.
 * Command: Q̇ = Λ S_G σ_db (Eq. 5.7–5.8), in the device's units per second.
 * Feedback: the grip strength of the reference finger (the thumb, or one gripper pad: Eq. 5.13–5.14), encoded as the
@@ -16,6 +17,7 @@ same loop runs in the simulation, in a skill, or on a real hand.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
 
@@ -49,7 +51,8 @@ class SharedAutonomyLoop:
     the intent is given at every tick."""
 
     def __init__(self, decoder: IntentDecoder | None, synergy: np.ndarray, joint_finger: np.ndarray, feedback: BandEncoding, *,
-                 phase: PhaseGain | None = None, constant_gain: float = 1.0, reference_finger: int = 0) -> None:
+                 phase: PhaseGain | None = None, constant_gain: float = 1.0, reference_finger: int = 0,
+                 observation: Literal["tactile", "velocity_force"] = "tactile") -> None:
         self.decoder = decoder
         self.synergy = np.asarray(synergy, dtype=float)
         self.joint_finger = np.asarray(joint_finger, dtype=int)
@@ -59,6 +62,7 @@ class SharedAutonomyLoop:
         self.phase = phase
         self.constant_gain = constant_gain
         self.reference_finger = reference_finger
+        self.observation = observation
         fingers = int(self.joint_finger.max()) + 1
         self._gains = np.full(fingers, constant_gain) if phase is None else np.atleast_1d(np.asarray(phase.gain, dtype=float))
 
@@ -73,8 +77,16 @@ class SharedAutonomyLoop:
         else:
             sigma_db = sigma = float(intent)
         if self.phase is not None:
-            self._gains = np.atleast_1d(np.asarray(self.phase.update(tactile), dtype=float))
+            self._gains = np.atleast_1d(np.asarray(self.phase.update(self._observe(tactile, sigma_db)), dtype=float))
         velocity = self._gains[self.joint_finger] * self.synergy * sigma_db
         strength = grip_strength(tactile[self.reference_finger])
         under, over = self.feedback.duties(strength)
         return LoopStep(velocity, (pwm_on(under, now), pwm_on(over, now)), strength, sigma, sigma_db, self._gains.copy())
+
+    def _observe(self, tactile: np.ndarray, sigma_db: float) -> np.ndarray:
+        """What the phase models observe: the raw tactile readings (ch. 5), or per finger O = [v, ‖T‖] with the
+        closing intent v = −σ_db (ch. 6, §6.3.2)."""
+        if self.observation == "tactile":
+            return tactile
+        strength = np.linalg.norm(np.asarray(tactile, dtype=float), axis=1)
+        return np.stack([np.full(strength.shape, -sigma_db), strength], axis=1)

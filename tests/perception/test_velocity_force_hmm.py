@@ -32,11 +32,12 @@ def test_gains_follow_the_gain_classes() -> None:
     np.testing.assert_allclose(velocity_force_gains(0.2, 1.0), [1.0, 1.0, 0.6, 0.2, 0.6, 1.0])
 
 
-def test_the_topology_is_a_cycle_with_regulation_reachable_both_ways() -> None:
+def test_the_topology_is_a_cycle_whose_contact_states_can_step_back() -> None:
     allowed = grasp_cycle_topology()
-    assert allowed.sum() == 6 + 8
-    assert allowed[3, 2] and allowed[2, 3] and allowed[3, 4] and allowed[4, 3] and allowed[5, 0]
-    assert not allowed[0, 3] and not allowed[1, 0]
+    assert allowed.sum() == 6 + 11
+    assert all(allowed[a, a + 1] for a in range(5)) and allowed[5, 0]  # the cycle
+    assert all(allowed[a + 1, a] for a in range(5))  # a step back from every contact state
+    assert not allowed[0, 3] and not allowed[0, 5] and not allowed[2, 5]
 
 
 @pytest.fixture(scope="module")
