@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["PWM_PERIOD", "grip_strength", "feedback_level", "pwm_on", "BandEncoding"]
+__all__ = ["PWM_PERIOD", "grip_strength", "feedback_level", "pwm_on", "BandEncoding", "BandHold"]
 
 PWM_PERIOD = 0.5
 """Period of the vibration's PWM [s] (§5.4.1)."""
@@ -58,3 +58,21 @@ class BandEncoding:
     def inside(self, strength: float) -> bool:
         """Whether a grip strength lies in the band."""
         return abs(strength - self.target) <= self.tolerance
+
+
+class BandHold:
+    """Whether a grip has stayed in a band for ``hold`` seconds without leaving it (the success rule of §5.4.2)."""
+
+    def __init__(self, band: BandEncoding, hold: float) -> None:
+        self.band = band
+        self.hold = hold
+        self.since: float | None = None
+        """When the grip last entered the band, ``None`` while it is out."""
+
+    def update(self, strength: float, now: float) -> bool:
+        """Note the grip strength at run time ``now`` [s]; whether it has now been in the band for ``hold``."""
+        if not self.band.inside(strength):
+            self.since = None
+        elif self.since is None:
+            self.since = now
+        return self.since is not None and now - self.since >= self.hold - 1e-9

@@ -19,7 +19,7 @@ from tactree.perception.muscle_synergy import calibrate
 from tactree.perception.phase_gain import PhaseGain, ProbabilityFilter
 from tactree.perception.phase_hmm import PhaseModel
 from tactree.perception.semg import EmgProcessor
-from tactree.perception.vibrotactile import BandEncoding
+from tactree.perception.vibrotactile import BandEncoding, BandHold
 from tactree.sim.hands import HandKind, build_hand
 from tactree.sim.operator import SimulatedOperator, Subject
 from tactree.skills.shared_autonomy import SharedAutonomyLoop
@@ -74,7 +74,8 @@ def fixed_object_trial(kind: HandKind, subject: Subject | None, target: float, *
     loop = SharedAutonomyLoop(decoder, rig.synergy, rig.joint_fingers, band, phase=phase, constant_gain=constant_gain,
                               observation=observation)
     motors = (False, False)
-    t, effort, overshoot, inside_since, strength = 0.0, 0.0, -np.inf, None, 0.0
+    held = BandHold(band, HOLD_TIME)
+    t, effort, overshoot, strength = 0.0, 0.0, -np.inf, 0.0
     trace: dict[str, list[float]] = {"t": [], "strength": [], "sigma": [], "gain": [], "state": []}
     while t < timeout:
         if operator is None:
@@ -95,7 +96,6 @@ def fixed_object_trial(kind: HandKind, subject: Subject | None, target: float, *
             for key, value in (("t", t), ("strength", step.strength), ("sigma", step.sigma), ("gain", float(step.gains[0])),
                                ("state", state)):
                 trace[key].append(value)
-        inside_since = (inside_since if inside_since is not None else t) if band.inside(step.strength) else None
-        if inside_since is not None and t - inside_since >= HOLD_TIME - 1e-9:
+        if held.update(step.strength, t):
             return TrialResult(True, t, overshoot, effort, {k: np.array(v) for k, v in trace.items()})
     return TrialResult(False, timeout, overshoot, effort, {k: np.array(v) for k, v in trace.items()})

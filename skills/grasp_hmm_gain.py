@@ -26,7 +26,7 @@ from tactree.perception.muscle_synergy import calibrate
 from tactree.perception.phase_gain import PhaseGain, ProbabilityFilter, evenly_spaced_gains
 from tactree.perception.phase_model_file import load_phase_model
 from tactree.perception.semg import EmgProcessor
-from tactree.perception.vibrotactile import BandEncoding
+from tactree.perception.vibrotactile import BandEncoding, BandHold
 from tactree.skills.base import Program, SkillBehaviour, skill
 from tactree.skills.common import SkillParams
 from tactree.skills.shared_autonomy import SharedAutonomyLoop
@@ -84,7 +84,8 @@ class GraspHmmGain(SkillBehaviour):
         phase = self._phase(hand, period) if p.controller == "shared_autonomy" else None
         loop = SharedAutonomyLoop(decoder, hand.synergy, hand.joint_fingers, BandEncoding(p.target, p.tolerance),
                                   phase=phase, constant_gain=p.k_max)
-        began, inside_since, peak = self.ctx.now(), None, 0.0
+        held = BandHold(loop.feedback, p.hold)
+        began, peak = self.ctx.now(), 0.0
         while True:
             now = self.ctx.now()
             step = loop.tick(human.emg(), hand.tactile(), now)
@@ -94,11 +95,10 @@ class GraspHmmGain(SkillBehaviour):
             peak = max(peak, step.strength)
             if p.max_force is not None and step.strength > p.max_force:
                 self.fail(f"grip strength {step.strength:.2f} over max_force {p.max_force:g} (target {p.target:g})")
-            inside_since = (inside_since if inside_since is not None else now) if loop.feedback.inside(step.strength) else None
             dropped = f"; sEMG out {decoder.dropouts}×" if decoder.dropouts else ""
             self.feedback_message = (f"grip {step.strength:.2f} → {p.target:g} ± {p.tolerance:g}, σ_db {step.sigma_db:+.3f}, "
                                      f"λ {', '.join(f'{g:.2f}' for g in step.gains)}{dropped}")
-            if inside_since is not None and now - inside_since >= p.hold - 1e-9:
+            if held.update(step.strength, now):
                 return (f"held {p.target:g} ± {p.tolerance:g} for {p.hold:g} s after {now - began:.1f} s "
                         f"(peak {peak:.2f}, {p.controller}{'' if phase is None else f', {p.states} states'}){dropped}")
             yield None

@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from tactree.perception.vibrotactile import PWM_PERIOD, BandEncoding, feedback_level, grip_strength, pwm_on
+from tactree.perception.vibrotactile import PWM_PERIOD, BandEncoding, BandHold, feedback_level, grip_strength, pwm_on
 
 
 def test_grip_strength_is_the_norm_of_a_force_or_of_the_taxels() -> None:
@@ -37,3 +37,11 @@ def test_the_band_encoding_drives_one_motor_per_side_and_none_inside() -> None:
     assert band.duties(2.1) == pytest.approx((0.0, 0.5))
     with pytest.raises(ValueError, match="span > 0"):
         BandEncoding(1.0, span=0.0)
+
+
+def test_a_band_hold_needs_the_whole_hold_inside_and_restarts_on_leaving() -> None:
+    held = BandHold(BandEncoding(1.5, tolerance=0.1), hold=1.0)
+    assert not held.update(1.5, 0.0) and not held.update(1.45, 0.9)
+    assert held.update(1.55, 1.0)
+    assert not held.update(1.7, 1.1)  # out: the clock restarts
+    assert not held.update(1.5, 1.2) and not held.update(1.5, 2.1) and held.update(1.5, 2.2)

@@ -11,7 +11,7 @@ import pytest
 from tactree.perception.intent_decoder import IntentDecoder
 from tactree.perception.muscle_synergy import calibrate
 from tactree.perception.semg import EmgProcessor
-from tactree.perception.vibrotactile import BandEncoding, pwm_on
+from tactree.perception.vibrotactile import BandEncoding, BandHold, pwm_on
 from tactree.sim.operator import SimulatedOperator, Subject, draw_subjects
 
 TICK = 0.02
@@ -67,15 +67,15 @@ def regulate(subject: Subject, target: float, seconds: float = 40.0) -> float | 
     intent chain until the force has stayed in ``target ± 0.1`` for 5 s; the time taken, or ``None``."""
     operator, decoder = calibrated(subject, subject.index)
     band = BandEncoding(target)
-    q, t, inside_since = 0.0, 0.0, None
+    held = BandHold(band, 5.0)
+    q, t = 0.0, 0.0
     while t < seconds:
         force = 5.0 * max(q - 0.4, 0.0)
         under, over = band.duties(force)
         sigma_db = decoder.update(operator.emg(TICK, [pwm_on(under, t), pwm_on(over, t)]), t)
         q = float(np.clip(q - 2.0 * sigma_db * TICK, 0.0, 1.0))  # σ < 0 closes
         t += TICK
-        inside_since = (inside_since if inside_since is not None else t) if band.inside(force) else None
-        if inside_since is not None and t - inside_since >= 5.0:
+        if held.update(force, t):
             return t
     return None
 
