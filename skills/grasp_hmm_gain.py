@@ -90,7 +90,7 @@ class GraspHmmGain(SkillBehaviour):
             now = self.ctx.now()
             step = loop.tick(human.emg(), hand.tactile(), now)
             hand.set_velocity(step.velocity)
-            for motor, duty in zip(("under", "over"), loop.feedback.duties(step.strength), strict=True):
+            for motor, duty in zip(("under", "over"), step.duties, strict=True):
                 human.vibrate(motor, duty)
             peak = max(peak, step.strength)
             if p.max_force is not None and step.strength > p.max_force:

@@ -34,8 +34,10 @@ class LoopStep:
 
     velocity: np.ndarray
     """Q̇ per joint [device units/s]."""
+    duties: tuple[float, float]
+    """Duty cycles of the under- and the over-motor (the band encoding)."""
     motors: tuple[bool, bool]
-    """Whether the under- and the over-motor vibrate."""
+    """Whether the under- and the over-motor vibrate now (their PWM at those duties)."""
     strength: float
     """The grip-strength estimate fed back [N or V]."""
     sigma: float
@@ -81,7 +83,8 @@ class SharedAutonomyLoop:
         velocity = self._gains[self.joint_finger] * self.synergy * sigma_db
         strength = grip_strength(tactile[self.reference_finger])
         under, over = self.feedback.duties(strength)
-        return LoopStep(velocity, (pwm_on(under, now), pwm_on(over, now)), strength, sigma, sigma_db, self._gains.copy())
+        return LoopStep(velocity, (under, over), (pwm_on(under, now), pwm_on(over, now)), strength, sigma, sigma_db,
+                        self._gains.copy())
 
     def _observe(self, tactile: np.ndarray, sigma_db: float) -> np.ndarray:
         """What the phase models observe: the raw tactile readings (ch. 5), or per finger O = [v, ‖T‖] with the
