@@ -17,8 +17,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 from tactree.perception.phase_gain import evenly_spaced_gains  # noqa: E402
-from tactree.perception.phase_hmm import train_phase_model  # noqa: E402
-from tactree.sim.grasp_dataset import grasp_dataset  # noqa: E402
+from tactree.sim.grasp_dataset import grasp_dataset, train_finger_models  # noqa: E402
 from tactree.sim.hitl_trial import fixed_object_trial  # noqa: E402
 
 TARGETS = (1.0, 1.5, 2.0)
@@ -33,7 +32,7 @@ def main() -> None:
     parser.add_argument("--plot", type=Path)
     args = parser.parse_args()
     grasps = grasp_dataset("ar10")
-    models = [train_phase_model([g.tactile[:, f] for g in grasps], 3, seed=0) for f in range(3)]
+    models = train_finger_models(grasps, 3)
     results = {}
     for label, sweep in (("k_max (k_min = 0.1)", K_MAX_SWEEP), ("k_min (k_max = 2)", K_MIN_SWEEP)):
         rows = []

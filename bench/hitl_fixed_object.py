@@ -28,8 +28,7 @@ import numpy as np  # noqa: E402
 from scipy import stats  # noqa: E402
 
 from tactree.perception.phase_gain import evenly_spaced_gains  # noqa: E402
-from tactree.perception.phase_hmm import train_phase_model  # noqa: E402
-from tactree.sim.grasp_dataset import grasp_dataset  # noqa: E402
+from tactree.sim.grasp_dataset import grasp_dataset, train_finger_models  # noqa: E402
 from tactree.sim.hitl_trial import fixed_object_trial  # noqa: E402
 from tactree.sim.operator import draw_subjects  # noqa: E402
 
@@ -41,8 +40,7 @@ METRICS = (("overshoot", "f_os"), ("completion_time", "T_c [s]"), ("effort", "M_
 
 def run_device(kind: str, subjects: int, seed: int) -> dict:
     grasps = grasp_dataset(kind, seed)  # type: ignore[arg-type]
-    fingers = grasps[0].tactile.shape[1]
-    models = {n: [train_phase_model([g.tactile[:, f] for g in grasps], n, seed=seed) for f in range(fingers)] for n in (2, 3, 4)}
+    models = {n: train_finger_models(grasps, n, seed=seed) for n in (2, 3, 4)}
     rows: dict[str, list[dict]] = {c: [] for c in CONTROLLERS}
     for subject in draw_subjects(subjects, seed):
         for target in TARGETS:

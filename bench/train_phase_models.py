@@ -12,9 +12,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from tactree.perception.phase_hmm import train_phase_model
 from tactree.perception.phase_model_file import PhaseModelFile, save_phase_model
-from tactree.sim.grasp_dataset import RATE, grasp_dataset
+from tactree.sim.grasp_dataset import RATE, grasp_dataset, train_finger_models
 
 OBSERVATION = {"ar10": ["fx", "fy", "fz"], "gripper": [f"taxel{i}" for i in range(25)]}
 
@@ -28,8 +27,7 @@ def main() -> None:
     for kind in ("ar10", "gripper"):
         grasps = grasp_dataset(kind, args.seed)  # type: ignore[arg-type]
         for states in (2, 3, 4):
-            for f, finger in enumerate(grasps[0].fingers):
-                model = train_phase_model([g.tactile[:, f] for g in grasps], states, seed=args.seed)
+            for finger, model in zip(grasps[0].fingers, train_finger_models(grasps, states, seed=args.seed), strict=True):
                 path = args.out / f"{kind}_{states}_{finger}.json"
                 save_phase_model(path, PhaseModelFile(model, kind, finger, OBSERVATION[kind],
                                                       {"rate": RATE, "dataset": f"grasp_dataset({kind!r}, seed={args.seed})"}))

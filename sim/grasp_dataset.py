@@ -8,13 +8,15 @@ command units/s (gripper), as in the thesis.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
+from tactree.perception.phase_hmm import PhaseModel, train_phase_model
 from tactree.sim.hands import HandKind, build_hand
 
-__all__ = ["CLOSURES", "VELOCITIES", "GraspRecording", "record_grasp", "grasp_dataset", "RATE",
+__all__ = ["CLOSURES", "VELOCITIES", "GraspRecording", "record_grasp", "grasp_dataset", "train_finger_models", "RATE",
            "CycleRecording", "record_cycle", "cycle_dataset", "CYCLE_CLOSURES", "CYCLE_PEAKS"]
 
 CLOSURES = tuple(round(0.1 * k, 1) for k in range(1, 11))
@@ -61,6 +63,11 @@ def grasp_dataset(kind: HandKind, seed: int = 0) -> list[GraspRecording]:
     """The 40 grasps of one device, velocity level by velocity level (the nested cross-validation's outer folds)."""
     return [record_grasp(kind, c, v, seed=seed + 100 * i + j)
             for i, v in enumerate(VELOCITIES[kind]) for j, c in enumerate(CLOSURES)]
+
+
+def train_finger_models(grasps: Sequence[GraspRecording], states: int, *, seed: int = 0) -> list[PhaseModel]:
+    """One phase HMM per sensorized finger with ``states`` states, trained on that finger's sequence of every grasp."""
+    return [train_phase_model([g.tactile[:, f] for g in grasps], states, seed=seed) for f in range(len(grasps[0].fingers))]
 
 
 CYCLE_CLOSURES = (0.5, 0.7, 0.9)

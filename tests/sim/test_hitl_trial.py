@@ -8,8 +8,7 @@ import numpy as np
 import pytest
 
 from tactree.perception.phase_gain import evenly_spaced_gains
-from tactree.perception.phase_hmm import train_phase_model
-from tactree.sim.grasp_dataset import grasp_dataset
+from tactree.sim.grasp_dataset import grasp_dataset, train_finger_models
 from tactree.sim.hands import joint_fingers
 from tactree.sim.hitl_trial import HOLD_TIME, fixed_object_trial
 from tactree.sim.operator import draw_subjects
@@ -20,7 +19,7 @@ SUBJECT = draw_subjects(10, seed=0)[2]
 @pytest.fixture(scope="module")
 def thumb_index_middle() -> list:
     grasps = grasp_dataset("ar10")
-    return [train_phase_model([g.tactile[:, f] for g in grasps], 3, seed=0) for f in range(3)]
+    return train_finger_models(grasps, 3)
 
 
 def test_unsensed_fingers_take_the_gain_of_the_last_sensorized_one() -> None:
