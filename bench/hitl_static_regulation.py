@@ -27,8 +27,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from scipy import stats  # noqa: E402
 
-from tactree.perception.velocity_force_hmm import STATES, train_velocity_force_model, velocity_force_gains  # noqa: E402
-from tactree.sim.grasp_dataset import CYCLE_PEAKS, cycle_dataset  # noqa: E402
+from tactree.perception.velocity_force_hmm import STATES, velocity_force_gains  # noqa: E402
+from tactree.sim.grasp_dataset import cycle_dataset, train_cycle_models  # noqa: E402
 from tactree.sim.hitl_trial import HOLD_TIME, TICK, TrialResult, fixed_object_trial  # noqa: E402
 from tactree.sim.operator import draw_subjects  # noqa: E402
 
@@ -54,11 +54,7 @@ def main() -> None:
     parser.add_argument("--json", type=Path)
     args = parser.parse_args()
     start = time.perf_counter()
-    cycles = cycle_dataset("ar10")
-    models = []
-    for f in range(3):
-        data = [c.observations(f) for c in cycles]
-        models.append(train_velocity_force_model(data, velocity_span=max(CYCLE_PEAKS), force_span=max(float(d[:, 1].max()) for d in data)))
+    models = train_cycle_models(cycle_dataset("ar10"))
     gains = velocity_force_gains(K_MIN, K_MAX)
     rows: dict[str, list[dict]] = {"without": [], "with": []}
     example: dict[str, TrialResult] = {}

@@ -3,6 +3,8 @@
 For each hand, the 40-grasp data set is recorded in the simulation and one model per sensorized finger is fitted
 for 2, 3 and 4 states on all of it (the models the experiments run with; `bench/hmm_generalization.py` is the
 cross-validation of Table 5.1). The files land in ``task_specs/models/`` as ``<hand>_<states>_<finger>.json``.
+For the AR10, the six-state velocity–force models of ch. 6 (§6.3.2) are fitted too, on the 12 grasp–release
+cycles, as ``ar10_vf6_<finger>.json``.
 
     .venv/bin/python bench/train_phase_models.py [--out task_specs/models]     # ≈ 2 min
 """
@@ -13,7 +15,8 @@ import argparse
 from pathlib import Path
 
 from tactree.perception.phase_model_file import PhaseModelFile, save_phase_model
-from tactree.sim.grasp_dataset import RATE, grasp_dataset, train_finger_models
+from tactree.sim.grasp_dataset import RATE, cycle_dataset, grasp_dataset, train_cycle_models, train_finger_models
+from tactree.sim.hands import SENSED
 
 OBSERVATION = {"ar10": ["fx", "fy", "fz"], "gripper": [f"taxel{i}" for i in range(25)]}
 
@@ -32,6 +35,11 @@ def main() -> None:
                 save_phase_model(path, PhaseModelFile(model, kind, finger, OBSERVATION[kind],
                                                       {"rate": RATE, "dataset": f"grasp_dataset({kind!r}, seed={args.seed})"}))
                 print(f"wrote {path}")
+    for finger, model in zip(SENSED["ar10"], train_cycle_models(cycle_dataset("ar10", args.seed), seed=args.seed), strict=True):
+        path = args.out / f"ar10_vf6_{finger}.json"
+        save_phase_model(path, PhaseModelFile(model, "ar10", finger, ["v", "force"],
+                                              {"rate": RATE, "dataset": f"cycle_dataset('ar10', seed={args.seed})"}))
+        print(f"wrote {path}")
 
 
 if __name__ == "__main__":

@@ -1,4 +1,5 @@
-"""What perception remembers over a run: one contact indicator per finger, and each guard's verdict.
+"""What perception remembers over a run: one contact indicator per finger, each guard's verdict, and the latest
+estimates a skill reported for the run log.
 
 A condition is a function of its params and the :class:`~tactree.context.RunContext`, evaluated
 each time its node is ticked; :class:`Perception` (``ctx.perception``) is where it keeps what must
@@ -26,6 +27,7 @@ import math
 import weakref
 from collections.abc import Hashable
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -68,6 +70,7 @@ class Perception:
         self._memories: dict[Hashable, _Memory] = {}
         self._last_stamp: float | None = None
         self._tick = math.inf
+        self._reports: dict[str, tuple[str, str, dict[str, Any]]] = {}
 
     @property
     def backend(self) -> Backend | None:
@@ -132,6 +135,15 @@ class Perception:
             result = Crossing(beyond, latched, state, 0.0 if since is None else now - since)
         self._memories[key] = _Memory(now, since, result)
         return result
+
+    def report(self, topic: str, datatype: str, frame: str, fields: dict[str, Any]) -> None:
+        """Keep a skill's latest estimate (a shared-autonomy loop's intent, gains, phase posteriors …) as message
+        ``datatype`` on ``topic`` without its header: the run log samples it with the sensors, stamped then."""
+        self._reports[topic] = (datatype, frame, fields)
+
+    def reports(self) -> list[tuple[str, str, str, dict[str, Any]]]:
+        """The latest report on each topic: (topic, datatype, frame, fields)."""
+        return [(topic, *entry) for topic, entry in self._reports.items()]
 
     def forget(self, key: Hashable) -> None:
         """Drop guard ``key``'s memory, so its next evaluation judges afresh (its node starts again)."""

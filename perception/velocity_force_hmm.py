@@ -33,9 +33,11 @@ import numpy as np
 
 from tactree.perception.phase_hmm import PhaseModel, train_phase_model
 
-__all__ = ["STATES", "GAIN_CLASS", "grasp_cycle_topology", "region_emissions", "velocity_force_gains",
+__all__ = ["FEATURES", "STATES", "GAIN_CLASS", "grasp_cycle_topology", "region_emissions", "velocity_force_gains",
            "train_velocity_force_model"]
 
+FEATURES = 2
+"""The observation O = [v, ‖T‖] of one finger (§6.3.2)."""
 STATES = ("free motion", "grasp high", "grasp medium", "regulation", "release medium", "release high")
 GAIN_CLASS = ("high", "high", "medium", "low", "medium", "high")
 _REGIONS = (

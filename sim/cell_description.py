@@ -143,9 +143,11 @@ class SimSettings(_Strict):
 
 
 class PhaseModelSet(_Strict):
-    """One trained phase model per sensorized finger, all with ``states`` states."""
+    """One trained phase model per sensorized finger, all with ``states`` states, observing ``observation``."""
 
     states: Annotated[int, Field(ge=1, le=12)]
+    observation: Literal["tactile", "velocity_force"] = Field("tactile", description="the tactile readings (ch. 5) or the "
+                                                              "velocity–force plane [v, ‖T‖] (ch. 6)")
     files: list[str] = Field(description="one phase-model file per sensorized finger, in the hand's finger order, relative to the cell file")
 
 
@@ -153,16 +155,27 @@ class HandSetup(_Strict):
     """The hand of a hand cell, its operator and its trained phase models."""
 
     kind: Literal["ar10", "gripper"] = Field(description="the AR10-like hand with a hung ball, or the parallel gripper with a cylinder")
-    subject: Annotated[int, Field(ge=0, description="the simulated operator: index among draw_subjects(subjects, subjects_seed)")] = 0
+    subject: Annotated[int, Field(ge=0)] | Literal["per_trial"] = Field(0, description="the simulated operator: index among "
+                                                                       "draw_subjects(subjects, subjects_seed), or `per_trial`: the run's seed modulo subjects")
     subjects: Annotated[int, Field(ge=1)] = 10
     subjects_seed: int = 0
     phase_models: list[PhaseModelSet] = []
     emg_dropouts: list[tuple[float, float]] = Field(default_factory=list, description="run-time windows [start, end] (s) "
                                                     "in which the armband's stream is out (a fault to test against)")
 
-    def models_for(self, states: int) -> list[str] | None:
-        """The files of the ``states``-state models, or ``None``."""
-        return next((m.files for m in self.phase_models if m.states == states), None)
+    @model_validator(mode="after")
+    def _known_subject(self) -> HandSetup:
+        if self.subject != "per_trial" and self.subject >= self.subjects:
+            raise ValueError(f"subject {self.subject} is not one of the {self.subjects} subjects (0–{self.subjects - 1})")
+        return self
+
+    def models_for(self, states: int, observation: str = "tactile") -> list[str] | None:
+        """The files of the ``states``-state models on ``observation``, or ``None``."""
+        return next((m.files for m in self.phase_models if m.states == states and m.observation == observation), None)
+
+    def subject_for(self, seed: int) -> int:
+        """The index of the run's simulated operator."""
+        return seed % self.subjects if self.subject == "per_trial" else self.subject
 
 
 class Cell(_Strict):
@@ -235,6 +248,7 @@ def _with_phase_models(cell: Cell, hand: HandSetup, path: Path, node: Located, d
     finger, observing what its sensor gives, with as many states as its entry says."""
     from tactree.errors import SpecError
     from tactree.perception.phase_model_file import load_phase_model
+    from tactree.perception.velocity_force_hmm import FEATURES as VELOCITY_FORCE_FEATURES
     from tactree.sim.hands import SENSED, features_of
 
     entries = node.value["hand"].value.get("phase_models")
@@ -250,7 +264,8 @@ def _with_phase_models(cell: Cell, hand: HandSetup, path: Path, node: Located, d
         files = [str((path.parent / f).resolve()) for f in entry.files]
         for file in files:
             try:
-                load_phase_model(Path(file), features=features_of(hand.kind), gains=entry.states)
+                features = VELOCITY_FORCE_FEATURES if entry.observation == "velocity_force" else features_of(hand.kind)
+                load_phase_model(Path(file), features=features, gains=entry.states)
             except SpecError as exc:
                 diags.items.extend(exc.diagnostics)
         resolved.append(entry.model_copy(update={"files": files}))

@@ -14,10 +14,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from tactree.perception.phase_hmm import PhaseModel, train_phase_model
+from tactree.perception.velocity_force_hmm import train_velocity_force_model
 from tactree.sim.hands import HandKind, build_hand
 
 __all__ = ["CLOSURES", "VELOCITIES", "GraspRecording", "record_grasp", "grasp_dataset", "train_finger_models", "RATE",
-           "CycleRecording", "record_cycle", "cycle_dataset", "CYCLE_CLOSURES", "CYCLE_PEAKS"]
+           "CycleRecording", "record_cycle", "cycle_dataset", "train_cycle_models", "CYCLE_CLOSURES", "CYCLE_PEAKS"]
 
 CLOSURES = tuple(round(0.1 * k, 1) for k in range(1, 11))
 VELOCITIES: dict[HandKind, tuple[float, ...]] = {"ar10": (500.0, 1200.0, 1900.0, 3600.0), "gripper": (50.0, 100.0, 150.0, 200.0)}
@@ -115,3 +116,14 @@ def record_cycle(kind: HandKind, closure: float, peak: float, *, gain: float = 1
 def cycle_dataset(kind: HandKind, seed: int = 0) -> list[CycleRecording]:
     """The 12 grasp–release cycles of one device (§6.3.2)."""
     return [record_cycle(kind, c, p, seed=seed + 10 * i + j) for i, c in enumerate(CYCLE_CLOSURES) for j, p in enumerate(CYCLE_PEAKS)]
+
+
+def train_cycle_models(cycles: Sequence[CycleRecording], *, seed: int = 0) -> list[PhaseModel]:
+    """One six-state velocity–force HMM per sensorized finger (§6.3.2), trained on that finger's [v, ‖T‖] in every
+    cycle; the regions that start the emissions span the peak intent and the finger's largest force."""
+    models = []
+    for f in range(cycles[0].strength.shape[1]):
+        data = [c.observations(f) for c in cycles]
+        models.append(train_velocity_force_model(data, velocity_span=max(c.peak for c in cycles),
+                                                 force_span=max(float(d[:, 1].max()) for d in data), seed=seed))
+    return models

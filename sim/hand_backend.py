@@ -32,19 +32,29 @@ class _Clock:
 
 
 class SimHand:
-    """The :class:`~tactree.backend.Hand` of the simulation."""
+    """The :class:`~tactree.backend.Hand` of the simulation. A reading's sensor noise is drawn from a generator
+    keyed by ``seed`` and the time stamp of ``clock``: whoever reads, and however often (the skill, the run log),
+    the noise at a stamp is the same, so logging a run does not change it."""
 
-    def __init__(self, name: str, rig: HandRig) -> None:
+    def __init__(self, name: str, rig: HandRig, clock: _Clock, seed: int = 0) -> None:
         self.name = name
         self.rig = rig
+        self.clock = clock
+        self.seed = seed
+        self._reading: tuple[float, np.ndarray] | None = None
         self.fingers = rig.fingers
         self.features = rig.features
         self.synergy = rig.synergy
         self.joint_fingers = rig.joint_fingers
+        self.pad_normals = rig.pad_normals
+        self.taxel_pitch = rig.taxel_pitch
         self.velocity = np.zeros(rig.joints)
 
     def tactile(self) -> np.ndarray:
-        return self.rig.tactile()
+        now = self.clock.now()
+        if self._reading is None or self._reading[0] != now:
+            self._reading = (now, self.rig.tactile(np.random.default_rng([self.seed % 2**63, round(now * 1e6)])))
+        return self._reading[1].copy()
 
     def set_velocity(self, velocity: np.ndarray) -> None:
         v = np.asarray(velocity, dtype=float)
@@ -106,10 +116,11 @@ class HandBackend:
         self.clock = _Clock()
         rig = build_hand(setup.kind, self.seed)
         subjects = draw_subjects(setup.subjects, setup.subjects_seed)
-        if setup.subject >= len(subjects):
-            raise ValueError(f"subject {setup.subject} of {len(subjects)}")
-        self.hands = {"hand": SimHand("hand", rig)}
-        self.human = OperatorInterface(SimulatedOperator(subjects[setup.subject], np.random.default_rng([self.seed, 1])),
+        subject = setup.subject_for(self.seed)
+        if subject >= len(subjects):
+            raise ValueError(f"subject {subject} of {len(subjects)}")
+        self.hands = {"hand": SimHand("hand", rig, self.clock, self.seed)}
+        self.human = OperatorInterface(SimulatedOperator(subjects[subject], np.random.default_rng([self.seed, 1])),
                                        setup.emg_dropouts)
         self.arms: dict = {}
         self.grippers: dict = {}

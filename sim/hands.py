@@ -26,7 +26,7 @@ import mujoco
 import numpy as np
 
 __all__ = ["HandKind", "HandRig", "build_hand", "features_of", "joint_fingers", "FINGERS", "SENSED", "AR10_OPEN", "AR10_CLOSED", "GRIPPER_OPEN", "GRIPPER_CLOSED",
-           "SENSOR_RANGE", "FORCE_NOISE", "TAXEL_NOISE"]
+           "SENSOR_RANGE", "FORCE_NOISE", "TAXEL_NOISE", "PAD_NORMAL", "PAD_PITCH"]
 
 HandKind = Literal["ar10", "gripper"]
 AR10_OPEN, AR10_CLOSED = 7900.0, 2500.0
@@ -37,6 +37,9 @@ SENSOR_RANGE = 40.0
 """Range of the fingertip force sensors [N]."""
 FORCE_NOISE = 0.01
 """Noise of the fingertip force sensors (standard deviation per axis) [N]."""
+PAD_NORMAL = (0.0, 1.0, 0.0)
+"""The fingertip force sensor's normal axis in its own frame (the distal link's, z along the finger): the pad side,
+toward which the finger curls (the thumb's pad faces −y, the others' +y)."""
 TAXEL_NOISE = 0.005
 """Noise of one taxel [V]."""
 TIMESTEP = 0.001
@@ -59,6 +62,8 @@ _STROKE = 0.0425
 _PAD = (0.011, 0.011, 0.003)
 """Half sizes of a taxel pad: along the closing direction's normal plane, and its thickness [m]."""
 _TAXELS = 5
+PAD_PITCH = 2 * _PAD[0] / _TAXELS
+"""Centre distance of a gripper pad's taxels [m]."""
 _TAXEL_SPREAD = 0.003
 """Width of the elastomer's spread of a contact over the taxels [m]."""
 _TAXEL_VOLTS, _TAXEL_SATURATION = 3.3, 4.0
@@ -131,6 +136,19 @@ class HandRig:
         """Tactile channels per sensorized finger: 3 forces (AR10), 25 taxels (gripper)."""
         return features_of(self.kind)
 
+    @property
+    def pad_normals(self) -> np.ndarray | None:
+        """Each fingertip sensor's normal axis in its frame, shape (fingers, 3), for the risk of instability (§5.5.5);
+        ``None`` for the gripper, whose taxels read pressure only."""
+        if self.kind != "ar10":
+            return None
+        return np.array([np.multiply(PAD_NORMAL, -1.0 if f == "thumb" else 1.0) for f in self.fingers])
+
+    @property
+    def taxel_pitch(self) -> float | None:
+        """Centre distance of the taxels [m] (gripper); ``None`` for the AR10's force sensors."""
+        return PAD_PITCH if self.kind == "gripper" else None
+
     def closure(self) -> np.ndarray:
         """The set-points as closure, 0 (open) to 1 (closed), per joint."""
         return (self.setpoint - self.open_units) / (self.closed_units - self.open_units)
@@ -150,15 +168,16 @@ class HandRig:
         for _ in range(max(1, int(round(dt / self.model.opt.timestep)))):
             mujoco.mj_step(self.model, self.data)
 
-    def tactile(self) -> np.ndarray:
+    def tactile(self, rng: np.random.Generator | None = None) -> np.ndarray:
         """The reading of each sensorized finger, shape (fingers, features): forces [N] in the sensor frame (AR10)
-        or taxel voltages [V] (gripper), with sensor noise."""
+        or taxel voltages [V] (gripper), with sensor noise drawn from ``rng`` (default: the rig's own)."""
+        noise = self.rng if rng is None else rng
         if self.kind == "ar10":
             raw = np.stack([self.data.sensor(f"{f}/force").data for f in self.fingers])
-            noisy = raw + self.rng.normal(0.0, FORCE_NOISE, raw.shape)
+            noisy = raw + noise.normal(0.0, FORCE_NOISE, raw.shape)
             return np.clip(noisy, -SENSOR_RANGE, SENSOR_RANGE)
         volts = np.stack([self._taxels(f) for f in self.fingers])
-        return np.clip(volts + self.rng.normal(0.0, TAXEL_NOISE, volts.shape), 0.0, _TAXEL_VOLTS)
+        return np.clip(volts + noise.normal(0.0, TAXEL_NOISE, volts.shape), 0.0, _TAXEL_VOLTS)
 
     def _taxels(self, finger: str) -> np.ndarray:
         """The 25 taxel voltages of one pad from the contact forces on it, spread by the elastomer."""

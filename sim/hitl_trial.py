@@ -3,7 +3,8 @@ first, grasps the hung object with the simulated hand through the shared-autonom
 strength in ``target ± 0.1`` for 5 s, feeling only the two-motor band encoding.
 
 The metrics are those of §5.5.1: completion time T_c (from the start to the end of the 5 s hold), overshoot
-f_os = max(f_ext − target) up to then, and effort M_e = ∫|σ| dt (σ of Eq. 5.11).
+f_os = max(f_ext − target) up to then, and effort M_e = ∫|σ| dt (σ of Eq. 5.11); on the AR10 also the risk of
+instability of §5.5.5 per sensorized finger (RI_max from the first reach of the band's lower bound, and the final RI).
 """
 
 from __future__ import annotations
@@ -14,6 +15,7 @@ from typing import Literal
 
 import numpy as np
 
+from tactree.perception.grasp_quality import RiskTracker
 from tactree.perception.intent_decoder import IntentDecoder
 from tactree.perception.muscle_synergy import calibrate
 from tactree.perception.phase_gain import PhaseGain, ProbabilityFilter
@@ -22,7 +24,7 @@ from tactree.perception.semg import EmgProcessor
 from tactree.perception.vibrotactile import BandEncoding, BandHold
 from tactree.sim.hands import HandKind, build_hand
 from tactree.sim.operator import SimulatedOperator, Subject
-from tactree.skills.shared_autonomy import SharedAutonomyLoop
+from tactree.skills.shared_autonomy import SharedAutonomyLoop, reference_intent
 
 __all__ = ["TrialResult", "fixed_object_trial", "TICK", "HOLD_TIME", "PROBABILITY_CUTOFF"]
 
@@ -43,9 +45,13 @@ class TrialResult:
     """f_os [N or V]; negative when the grip never passed the target."""
     effort: float
     """M_e = ∫|σ| dt."""
+    risk_max: np.ndarray | None = None
+    """RI_max per sensorized finger from the first reach of the band's lower bound on (AR10; NaN if never reached)."""
+    risk_final: np.ndarray | None = None
+    """RI per sensorized finger at the end, averaged over its last 0.5 s (AR10)."""
     trace: dict[str, np.ndarray] = field(default_factory=dict)
-    """Per tick (when recorded): ``t``, ``strength``, ``sigma``, ``gain`` and the MAP phase ``state`` of the
-    reference finger (−1 without phase models)."""
+    """Per tick (when recorded): ``t``, ``strength``, ``sigma``, ``gain``, the MAP phase ``state`` of the
+    reference finger (−1 without phase models) and its ``risk`` (RI, NaN on the gripper or out of contact)."""
 
 
 def fixed_object_trial(kind: HandKind, subject: Subject | None, target: float, *, models: Sequence[PhaseModel] | None = None,
@@ -75,15 +81,23 @@ def fixed_object_trial(kind: HandKind, subject: Subject | None, target: float, *
                               observation=observation)
     motors = (False, False)
     held = BandHold(band, HOLD_TIME)
+    normals = rig.pad_normals
+    risk = None if normals is None else RiskTracker(normals, target - band.tolerance)
     t, effort, overshoot, strength = 0.0, 0.0, -np.inf, 0.0
-    trace: dict[str, list[float]] = {"t": [], "strength": [], "sigma": [], "gain": [], "state": []}
+    trace: dict[str, list[float]] = {"t": [], "strength": [], "sigma": [], "gain": [], "state": [], "risk": []}
+
+    def result(success: bool, at: float) -> TrialResult:
+        return TrialResult(success, at, overshoot, effort, None if risk is None else risk.maximum, None if risk is None else risk.final,
+                           {k: np.array(v) for k, v in trace.items()})
+
     while t < timeout:
+        tactile = rig.tactile()
         if operator is None:
-            under, over = band.duties(strength)
-            step = loop.tick(None, rig.tactile(), t, intent=float(np.sign(over - under)) * float(reference_speed))
+            step = loop.tick(None, tactile, t, intent=reference_intent(band, strength, float(reference_speed)))
         else:
-            step = loop.tick(operator.emg(TICK, motors), rig.tactile(), t)
+            step = loop.tick(operator.emg(TICK, motors), tactile, t)
         strength = step.strength
+        ri = np.full(1, np.nan) if risk is None else risk.update(tactile, strength, t)
         rig.command_velocity(step.velocity, TICK)
         rig.step(TICK)
         motors = step.motors
@@ -94,8 +108,8 @@ def fixed_object_trial(kind: HandKind, subject: Subject | None, target: float, *
             posterior = None if phase is None else phase.forward.posterior
             state = -1 if posterior is None else int(np.argmax(np.atleast_2d(posterior)[0]))
             for key, value in (("t", t), ("strength", step.strength), ("sigma", step.sigma), ("gain", float(step.gains[0])),
-                               ("state", state)):
+                               ("state", state), ("risk", float(ri[0]))):
                 trace[key].append(value)
         if held.update(step.strength, t):
-            return TrialResult(True, t, overshoot, effort, {k: np.array(v) for k, v in trace.items()})
-    return TrialResult(False, timeout, overshoot, effort, {k: np.array(v) for k, v in trace.items()})
+            return result(True, t)
+    return result(False, timeout)

@@ -59,6 +59,9 @@ class SkillBehaviour(py_trees.behaviour.Behaviour):
         self._started: list[Command] = []
         self._pending_failure: str | None = None
         self._read = blackboard_reader(self, binding.refs.values())
+        self.metrics: dict[str, float] = {}
+        """Figures the last run of the skill measured (a grasp's completion time, overshoot …): they go into the
+        run's result and a campaign's statistics."""
 
     # -- what subclasses write -------------------------------------------------
     @abc.abstractmethod
@@ -86,6 +89,7 @@ class SkillBehaviour(py_trees.behaviour.Behaviour):
         self._until = None
         self._started = []
         self._pending_failure = None
+        self.metrics = {}
         try:
             self.params = self.binding.resolve(self._read)
             self._program = self.program()

@@ -1,13 +1,26 @@
 """grasp_hmm_gain — human-in-the-loop grasping to a grip-force level with an HMM-modulated shared-autonomy gain
-(thesis ch. 5, Fig. 5.1).
+(thesis ch. 5, Fig. 5.1, and ch. 6, Fig. 6.1).
 
 At start the operator's intent decoder is calibrated from a cued open/close recording of the human interface
 (§5.4.1). Then, every tick, :class:`~tactree.skills.shared_autonomy.SharedAutonomyLoop` turns the sEMG that arrived
-into σ_db, the hand's tactile readings into per-finger gains (the cell's trained phase HMMs, or one constant gain:
-the thesis's baseline), and both into joint velocities Q̇ = Λ S_G σ_db (Eq. 5.7); the reference finger's grip
-strength is fed back on the two motors of the band encoding. The skill succeeds once the grip has stayed in
-``target ± tolerance`` for ``hold`` seconds, and fails if it ever passes ``max_force`` (a crushed object). A
-stalled sEMG stream makes the intent zero, so the hand holds its pose, and is reported.
+into σ_db, the hand's readings into per-finger gains, and both into joint velocities Q̇ = Λ S_G σ_db (Eq. 5.7); the
+reference finger's grip strength is fed back on the two motors of the band encoding. The gains come from
+
+* the cell's ch. 5 phase HMMs on the tactile readings (``observation: tactile``, 2–4 states, gains evenly spaced
+  from k_max to k_min, Eq. 5.3),
+* its ch. 6 six-state HMMs on the velocity–force plane (``observation: velocity_force``, Eq. 6.7–6.9, gains
+  k_max / (k_min + k_max)/2 / k_min by state class, §6.3.2),
+* or one constant gain k_max (``controller: constant_gain``, the thesis's baseline).
+
+With ``reference_speed`` no operator is read: the constant speed reference of the gain analysis (§5.5.4) closes
+under the band and opens over it.
+
+The skill succeeds once the grip has stayed in ``target ± tolerance`` for ``hold`` seconds, reporting the §5.5.1
+metrics (completion time T_c, overshoot f_os, effort M_e = ∫|σ| dt) and, where the fingertips measure 3-axis forces,
+each finger's RI_max (§5.5.5), in its message and as :attr:`metrics` (so ``tactree bench`` tabulates them; a failed
+run keeps them as they stood); it fails if the grip ever passes ``max_force`` (a crushed object). A stalled sEMG
+stream makes the intent zero, so the hand holds its pose, and is reported. Every tick's loop state goes to the run
+log (``/<hand>/grasp``, and ``/<hand>/<finger>/phase`` with the HMMs).
 
 The phase models were trained at one sample rate (their files say which); the tick must be a whole multiple of
 its period, and the chain then moves A^k between ticks.
@@ -18,18 +31,24 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Annotated, Literal
 
-from pydantic import Field
+import numpy as np
+from pydantic import Field, model_validator
 
 from tactree.backend import Hand
+from tactree.perception.grasp_quality import RiskTracker
 from tactree.perception.intent_decoder import IntentDecoder
 from tactree.perception.muscle_synergy import calibrate
 from tactree.perception.phase_gain import PhaseGain, ProbabilityFilter, evenly_spaced_gains
 from tactree.perception.phase_model_file import load_phase_model
 from tactree.perception.semg import EmgProcessor
+from tactree.perception.velocity_force_hmm import FEATURES as VELOCITY_FORCE_FEATURES
+from tactree.perception.velocity_force_hmm import STATES as VELOCITY_FORCE_STATES
+from tactree.perception.velocity_force_hmm import velocity_force_gains
 from tactree.perception.vibrotactile import BandEncoding, BandHold
 from tactree.skills.base import Program, SkillBehaviour, skill
 from tactree.skills.common import SkillParams
-from tactree.skills.shared_autonomy import SharedAutonomyLoop
+from tactree.skills.shared_autonomy import LoopStep, SharedAutonomyLoop, reference_intent
+from tactree.trees.telemetry import grasp_topic, phase_topic
 from tactree.trees.units import Duration
 
 __all__ = ["GraspHmmGain", "GraspHmmGainParams", "MODEL_RATE"]
@@ -38,10 +57,43 @@ MODEL_RATE = 100.0
 """Sample rate of phase models whose file does not say [Hz]."""
 
 
+class _GraspFigures:
+    """The §5.5.1 metrics of one grasp as it goes — completion time T_c, overshoot f_os = peak − target, effort
+    M_e = ∫|σ| dt — and each finger's RI_max (§5.5.5) where the fingertips measure 3-axis forces."""
+
+    def __init__(self, target: float, fingers: tuple[str, ...], start: float, risk: RiskTracker | None) -> None:
+        self.target, self.fingers, self.start, self.risk = target, fingers, start, risk
+        self.now, self.peak, self.effort = start, 0.0, 0.0
+
+    def update(self, step: LoopStep, tactile: np.ndarray, now: float) -> np.ndarray:
+        """Fold in one tick; returns RI per finger now (NaN where undefined)."""
+        self.effort += abs(step.sigma) * (now - self.now)
+        self.now, self.peak = now, max(self.peak, step.strength)
+        if self.risk is None:
+            return np.full(len(self.fingers), np.nan)
+        return self.risk.update(tactile, step.strength, now)
+
+    def metrics(self, dropouts: int | None) -> dict[str, float]:
+        """The figures so far (RI_max only where defined; the sEMG dropouts where an operator is read)."""
+        out = {"completion_time": self.now - self.start, "overshoot": self.peak - self.target, "effort": self.effort}
+        if self.risk is not None:
+            out.update({f"risk_max.{f}": float(v) for f, v in zip(self.fingers, self.risk.maximum, strict=True) if np.isfinite(v)})
+        if dropouts is not None:
+            out["emg_dropouts"] = float(dropouts)
+        return out
+
+    def summary(self) -> str:
+        ri = "" if self.risk is None else ", RI_max " + " / ".join(f"{f} {v:.3f}" for f, v in zip(self.fingers, self.risk.maximum, strict=True))
+        return f"T_c {self.now - self.start:.1f} s, f_os {self.peak - self.target:+.2f}, M_e {self.effort:.2f}{ri}"
+
+
 class GraspHmmGainParams(SkillParams):
     hand: str = Field("hand", description="the hand to drive")
     controller: Literal["shared_autonomy", "constant_gain"] = Field("shared_autonomy", description="HMM-modulated gains or the constant-gain baseline")
-    states: Literal[2, 3, 4] = Field(3, description="which of the cell's phase models (by state count) modulate the gain")
+    observation: Literal["tactile", "velocity_force"] = Field("tactile", description="what the phase HMMs observe: the tactile "
+                                                              "readings (ch. 5) or the velocity–force plane (ch. 6)")
+    states: Literal[2, 3, 4, 6] = Field(3, description="which of the cell's phase models (by state count) modulate the gain: "
+                                        "2–4 on tactile readings, 6 on the velocity–force plane")
     k_min: Annotated[float, Field(gt=0, description="gain of the last phase (touch sensitivity, Eq. 5.6)")] = 1.0
     k_max: Annotated[float, Field(gt=0, description="gain of the first phase (closure-time matching, Eq. 5.5); the constant gain")] = 4.0
     target: Annotated[float, Field(gt=0, description="grip strength to reach and hold [N on a force sensor, V on taxels]")]
@@ -49,10 +101,22 @@ class GraspHmmGainParams(SkillParams):
     hold: Annotated[Duration, Field(gt=0, le=60, description="how long the grip must stay in the band")] = 5.0
     max_force: Annotated[float | None, Field(gt=0, description="grip strength that fails the skill (a crushed object)")] = None
     cutoff: Annotated[float, Field(gt=0, description="cut-off of the posteriors' first-order filter, Eq. 5.9 [Hz]")] = 2.0
+    reference_speed: Annotated[float | None, Field(gt=0, le=1, description="drive with the constant speed reference of "
+                                                   "§5.5.4 (|σ| = this) instead of the operator's sEMG")] = None
+
+    @model_validator(mode="after")
+    def _consistent(self) -> GraspHmmGainParams:
+        if self.k_min > self.k_max:
+            raise ValueError(f"k_min {self.k_min:g} is above k_max {self.k_max:g}")
+        if self.observation == "velocity_force" and self.states != len(VELOCITY_FORCE_STATES):
+            raise ValueError(f"the velocity–force HMMs have {len(VELOCITY_FORCE_STATES)} states, not {self.states}")
+        if self.observation == "tactile" and self.states == len(VELOCITY_FORCE_STATES):
+            raise ValueError(f"{self.states} states is the velocity–force model: set observation: velocity_force")
+        return self
 
 
 @skill("grasp_hmm_gain", params=GraspHmmGainParams, resources={"hand": "{hand}"},
-       summary="grasp to a grip-force level through sEMG with an HMM-modulated shared-autonomy gain (ch. 5)")
+       summary="grasp to a grip-force level through sEMG with an HMM-modulated shared-autonomy gain (ch. 5–6)")
 class GraspHmmGain(SkillBehaviour):
     params: GraspHmmGainParams
 
@@ -70,50 +134,81 @@ class GraspHmmGain(SkillBehaviour):
         hands = backend.hands
         if p.hand not in hands:
             self.fail(f"no hand `{p.hand}` in this cell" + (f" (it has {', '.join(hands)})" if hands else " (it has none)"))
-        if p.k_min > p.k_max:
-            self.fail(f"k_min {p.k_min:g} is above k_max {p.k_max:g}")
         hand, human = hands[p.hand], backend.human
-        if human is None:
-            self.fail("this cell has no human interface to read sEMG from")
-        raw, cues = human.calibration()
-        decoder = IntentDecoder(calibrate(EmgProcessor().process(raw), cues))
+        decoder = None
+        if p.reference_speed is None:
+            if human is None:
+                self.fail("this cell has no human interface to read sEMG from")
+            raw, cues = human.calibration()
+            decoder = IntentDecoder(calibrate(EmgProcessor().process(raw), cues))
         yield None  # the first tick's period tells the tick rate
         start = self.ctx.now()
         yield None
         period = self.ctx.now() - start
         phase = self._phase(hand, period) if p.controller == "shared_autonomy" else None
-        loop = SharedAutonomyLoop(decoder, hand.synergy, hand.joint_fingers, BandEncoding(p.target, p.tolerance),
-                                  phase=phase, constant_gain=p.k_max)
-        held = BandHold(loop.feedback, p.hold)
-        began, peak = self.ctx.now(), 0.0
+        band = BandEncoding(p.target, p.tolerance)
+        loop = SharedAutonomyLoop(decoder, hand.synergy, hand.joint_fingers, band, phase=phase, constant_gain=p.k_max,
+                                  observation=p.observation)
+        held = BandHold(band, p.hold)
+        figures = _GraspFigures(p.target, hand.fingers, self.ctx.now(),
+                                None if hand.pad_normals is None else RiskTracker(hand.pad_normals, p.target - p.tolerance))
+        strength = 0.0
         while True:
             now = self.ctx.now()
-            step = loop.tick(human.emg(), hand.tactile(), now)
+            tactile = hand.tactile()
+            if decoder is None:
+                step = loop.tick(None, tactile, now, intent=reference_intent(band, strength, float(p.reference_speed)))
+            else:
+                step = loop.tick(human.emg(), tactile, now)
             hand.set_velocity(step.velocity)
-            for motor, duty in zip(("under", "over"), step.duties, strict=True):
-                human.vibrate(motor, duty)
-            peak = max(peak, step.strength)
-            if p.max_force is not None and step.strength > p.max_force:
-                self.fail(f"grip strength {step.strength:.2f} over max_force {p.max_force:g} (target {p.target:g})")
-            dropped = f"; sEMG out {decoder.dropouts}×" if decoder.dropouts else ""
-            self.feedback_message = (f"grip {step.strength:.2f} → {p.target:g} ± {p.tolerance:g}, σ_db {step.sigma_db:+.3f}, "
+            if human is not None:
+                for motor, duty in zip(("under", "over"), step.duties, strict=True):
+                    human.vibrate(motor, duty)
+            strength = step.strength
+            dropouts = None if decoder is None else decoder.dropouts
+            ri = figures.update(step, tactile, now)
+            self.metrics = figures.metrics(dropouts)
+            self._report(hand, step, ri, phase, dropouts or 0)
+            if p.max_force is not None and strength > p.max_force:
+                self.fail(f"grip strength {strength:.2f} over max_force {p.max_force:g} (target {p.target:g})")
+            dropped = f"; sEMG out {dropouts}×" if dropouts else ""
+            self.feedback_message = (f"grip {strength:.2f} → {p.target:g} ± {p.tolerance:g}, σ_db {step.sigma_db:+.3f}, "
                                      f"λ {', '.join(f'{g:.2f}' for g in step.gains)}{dropped}")
-            if held.update(step.strength, now):
-                return (f"held {p.target:g} ± {p.tolerance:g} for {p.hold:g} s after {now - began:.1f} s "
-                        f"(peak {peak:.2f}, {p.controller}{'' if phase is None else f', {p.states} states'}){dropped}")
+            if held.update(strength, now):
+                mode = p.controller if phase is None else f"{p.controller}, {p.states} states on {p.observation}"
+                return f"held {p.target:g} ± {p.tolerance:g} for {p.hold:g} s ({mode}): {figures.summary()}{dropped}"
             yield None
+
+    def _report(self, hand: Hand, step: LoopStep, risk: np.ndarray, phase: PhaseGain | None, dropouts: int) -> None:
+        """The tick's loop state, and each finger's phase posterior, for the run log."""
+        p = self.params
+        gains = np.broadcast_to(step.gains, (len(hand.fingers),))
+        self.ctx.perception.report(grasp_topic(hand.name), "tactree_msgs/GraspLoop", hand.name, {
+            "target": p.target, "tolerance": p.tolerance, "strength": step.strength, "sigma": step.sigma, "sigma_db": step.sigma_db,
+            "duty_under": step.duties[0], "duty_over": step.duties[1], "fingers": list(hand.fingers),
+            "gains": [float(g) for g in gains], "risk": [float(r) for r in risk], "dropouts": dropouts})
+        if phase is None or phase.smoothing.value is None:
+            return
+        names = ([s.replace(" ", "_") for s in VELOCITY_FORCE_STATES] if p.observation == "velocity_force"
+                 else [f"s{j + 1}" for j in range(p.states)])
+        for finger, posterior in zip(hand.fingers, np.atleast_2d(phase.smoothing.value), strict=True):
+            self.ctx.perception.report(phase_topic(hand.name, finger), "tactree_msgs/HmmPosterior", f"{hand.name}_{finger}_tip", {
+                "model": f"{p.observation}_{p.states}", "states": names, "probabilities": [float(x) for x in posterior],
+                "most_likely": int(np.argmax(posterior))})
 
     def _phase(self, hand: Hand, period: float) -> PhaseGain:
         p = self.params
         setup = self.ctx.cell.hand
-        files = None if setup is None else setup.models_for(p.states)
+        files = None if setup is None else setup.models_for(p.states, p.observation)
         if files is None:
-            have = sorted(m.states for m in setup.phase_models) if setup is not None else []
-            self.fail(f"the cell has no {p.states}-state phase models" + (f" (it has {have})" if have else ""))
-        entries = [load_phase_model(Path(f), features=hand.features, gains=p.states) for f in files]
+            have = sorted(f"{m.states} on {m.observation}" for m in setup.phase_models) if setup is not None else []
+            self.fail(f"the cell has no {p.states}-state phase models on {p.observation}" + (f" (it has {', '.join(have)})" if have else ""))
+        features = VELOCITY_FORCE_FEATURES if p.observation == "velocity_force" else hand.features
+        entries = [load_phase_model(Path(f), features=features, gains=p.states) for f in files]
         rate = float(entries[0].notes.get("rate", MODEL_RATE))
         steps = round(period * rate)
         if steps < 1 or abs(period * rate - steps) > 0.01:
             self.fail(f"the phase models were trained at {rate:g} Hz; the tick ({1 / period:g} Hz) must be a whole divisor of it")
-        return PhaseGain([e.model for e in entries], evenly_spaced_gains(p.k_min, p.k_max, p.states),
-                         alpha=ProbabilityFilter.with_cutoff(p.cutoff, 1 / period).alpha, steps=steps)
+        gains = (velocity_force_gains(p.k_min, p.k_max) if p.observation == "velocity_force"
+                 else evenly_spaced_gains(p.k_min, p.k_max, p.states))
+        return PhaseGain([e.model for e in entries], gains, alpha=ProbabilityFilter.with_cutoff(p.cutoff, 1 / period).alpha, steps=steps)

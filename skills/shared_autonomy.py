@@ -25,7 +25,14 @@ from tactree.perception.intent_decoder import IntentDecoder
 from tactree.perception.phase_gain import PhaseGain
 from tactree.perception.vibrotactile import BandEncoding, grip_strength, pwm_on
 
-__all__ = ["SharedAutonomyLoop", "LoopStep"]
+__all__ = ["SharedAutonomyLoop", "LoopStep", "reference_intent"]
+
+
+def reference_intent(band: BandEncoding, strength: float, speed: float) -> float:
+    """The constant speed reference of the gain analysis (§5.5.4), in place of an operator: σ = −speed (closing)
+    while the grip is under the band, +speed (opening) over it, 0 inside."""
+    under, over = band.duties(strength)
+    return float(np.sign(over - under)) * speed
 
 
 @dataclass(frozen=True)

@@ -13,7 +13,7 @@ Campaigns of randomized trials (``tactree bench``) are
 from __future__ import annotations
 
 import contextlib
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -50,11 +50,12 @@ __all__ = [
 ]
 
 
-def load(path: str | Path, registry: Registry | None = None) -> Spec:
-    """Load and validate a spec file; raises :class:`SpecError` listing every problem."""
+def load(path: str | Path, registry: Registry | None = None, overrides: Mapping[str, str] | None = None) -> Spec:
+    """Load and validate a spec file, ``overrides`` replacing values of its ``vars:`` (``tactree run --var``);
+    raises :class:`SpecError` listing every problem."""
     from tactree.trees.loader import load_spec
 
-    return load_spec(path, registry)
+    return load_spec(path, registry, overrides)
 
 
 def load_faults(path: str | Path) -> Located | None:

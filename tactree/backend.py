@@ -185,6 +185,11 @@ class Hand(Protocol):
     """S_G: open minus closed pose per joint [device units] (Eq. 5.7)."""
     joint_fingers: np.ndarray
     """For each joint, the sensorized finger whose gain drives it."""
+    pad_normals: np.ndarray | None
+    """Each sensorized finger's sensor normal in its frame (fingers, 3), for the risk of instability (§5.5.5);
+    ``None`` where the sensors read pressure only (taxels)."""
+    taxel_pitch: float | None
+    """Centre distance of a square pad's taxels [m]; ``None`` for 3-axis force sensors."""
 
     def tactile(self) -> np.ndarray:
         """Each sensorized finger's reading, shape (fingers, features) [N or V]."""

@@ -58,12 +58,14 @@ class _World:
     backend: Any
 
 
-def _world(spec: Path, backend: str, seed: int | None, faults: Path | None, video: Path | None, camera: str, viewer: bool) -> _World:
-    """Load the spec and build its backend with the run options that act on the world (faults, video, viewer)."""
+def _world(spec: Path, backend: str, seed: int | None, faults: Path | None, video: Path | None, camera: str, viewer: bool,
+           overrides: dict[str, str]) -> _World:
+    """Load the spec (``overrides`` replacing its vars) and build its backend with the run options that act on the
+    world (faults, video, viewer)."""
     import tactree
     from tactree.backends import create_backend
 
-    loaded = tactree.load(spec)
+    loaded = tactree.load(spec, overrides=overrides)
     block = tactree.load_faults(faults) if faults is not None else None
     if (video is not None or viewer) and backend != "sim":
         raise BackendError(f"--video and --viewer need the `sim` backend, not `{backend}`")
@@ -81,6 +83,16 @@ def _world(spec: Path, backend: str, seed: int | None, faults: Path | None, vide
         world.close()
         raise
     return _World(loaded, world)
+
+
+VarOption = Annotated[list[str] | None, typer.Option("--var", help="replace a value of the spec's `vars:` (NAME=VALUE, repeatable)")]
+
+
+def _overrides(items: list[str] | None) -> dict[str, str]:
+    """The ``--var NAME=VALUE`` options as a mapping; a malformed one exits 2."""
+    from tactree.trees.loader import parse_var
+
+    return dict(_guarded(lambda: [parse_var(item) for item in items or []]))
 
 
 def _guarded(action: Callable[[], T]) -> T:
@@ -188,6 +200,7 @@ def run(
     video: Annotated[Path | None, typer.Option("--video", help="record the simulated run to this MP4 file (headless)")] = None,
     video_camera: Annotated[str, typer.Option("--video-camera", help="overview (fixed) | follow (looks at the routing arm) | depth (the board camera)")] = "overview",
     viewer: Annotated[bool, typer.Option("--viewer", help="open MuJoCo's interactive viewer (needs a display)")] = False,
+    var: VarOption = None,
 ) -> None:
     """Run a spec to its end; exit 0 on SUCCESS, 1 on FAILURE, 2 on an invalid spec."""
     import tactree
@@ -210,7 +223,8 @@ def run(
         out.print(f"viewer: {server.url}")
         if open_browser:
             _open_page(server.url)
-    world = _guarded(lambda: _world(spec, chosen, seed, faults, video, video_camera, viewer))
+    overrides = _overrides(var)
+    world = _guarded(lambda: _world(spec, chosen, seed, faults, video, video_camera, viewer, overrides))
     result = _guarded(lambda: tactree.run(world.spec, backend=world.backend, seed=seed, rate=rate, max_time=max_time, log=log_path,
                                           observers=observers, pace=pace if pace is not None else (1.0 if view or viewer else None),
                                           sensor_rate=sensor_rate))
@@ -247,6 +261,8 @@ def bench(
     backend: Annotated[str, typer.Option("--backend", "-b", help="sim | dryrun")] = "sim",
     out_dir: Annotated[Path | None, typer.Option("--out-dir", help="folder for the trials' logs [default: runs/SPEC-bench-DATE-TIME]")] = None,
     json_out: Annotated[Path | None, typer.Option("--json", help="write the campaign's statistics as JSON here")] = None,
+    rate: Annotated[float, typer.Option("--rate", help="every trial's tick rate [Hz]", min=0.1, max=10000)] = 50.0,
+    var: VarOption = None,
 ) -> None:
     """Run a campaign of randomized trials through Ray; exit 0 once it ran, whatever its success rate."""
     from tactree.trees.campaign import default_out_dir, run_campaign
@@ -255,8 +271,10 @@ def bench(
         print(f"error: --ablate takes `recovery`, not `{ablate}`", file=sys.stderr)
         raise typer.Exit(EXIT_USER_ERROR)
     target = out_dir or default_out_dir(spec, RUNS_DIR)
+    overrides = _overrides(var)
     result = _guarded(lambda: run_campaign(spec, trials, seed=seed, workers=workers, address=address, faults=faults,
-                                           ablate=ablate == "recovery", backend=backend, out_dir=target))
+                                           ablate=ablate == "recovery", backend=backend, out_dir=target, overrides=overrides,
+                                           rate=rate))
     out.print(result.summary())
     if json_out is not None:
         _write_json(json_out, result.to_json())

@@ -16,7 +16,7 @@ import logging
 import os
 import socket
 import time
-from collections.abc import Iterator
+from collections.abc import Iterator, Mapping
 from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
@@ -49,6 +49,8 @@ class TrialJob:
     log: str
     faults: str | None = None
     ablate: bool = False
+    vars: tuple[tuple[str, str], ...] = ()
+    rate: float = 50.0
 
 
 def run_trial(job: TrialJob) -> dict[str, Any]:
@@ -60,12 +62,12 @@ def run_trial(job: TrialJob) -> dict[str, Any]:
     """
     start = time.perf_counter()
     try:
-        spec = tactree.load(job.spec)
+        spec = tactree.load(job.spec, overrides=dict(job.vars))
         if job.ablate:
             spec = ablate_recovery(spec)
         faults = tactree.load_faults(job.faults) if job.faults else None
         world = create_backend(job.backend, spec, job.seed, faults)
-        result = tactree.run(spec, backend=world, seed=job.seed, log=job.log).to_json()
+        result = tactree.run(spec, backend=world, seed=job.seed, log=job.log, rate=job.rate).to_json()
         truth = getattr(world, "truth", None)
         if truth is not None:  # the simulator's ground truth, for the table only: the tree never saw it
             result["truth"] = truth.audit()
@@ -100,13 +102,16 @@ def run_campaign(
     backend: str = "sim",
     out_dir: str | Path | None = None,
     progress: bool = True,
+    overrides: Mapping[str, str] | None = None,
+    rate: float = 50.0,
 ) -> CampaignResult:
     """Run ``trials`` trials of the spec at ``spec_path`` (seeds ``seed`` … ``seed + trials − 1``) through Ray.
 
     ``workers`` trials run at once (default: every CPU of the local machine,
     or of the cluster at ``address``). ``faults`` is a faults file replacing
     the spec's block, as ``tactree run --faults``; ``ablate`` runs the tree
-    without its ``recovery: true`` nodes. The spec, the faults and the
+    without its ``recovery: true`` nodes; ``overrides`` replace values of the spec's ``vars:`` (``--var``) and
+    every trial ticks at ``rate`` [Hz]. The spec, the faults and the
     backend are checked here first (building trial 0's world once), and
     that something listens at ``address``, so bad input is a
     :class:`TactreeError` before any worker starts. A Ray that is
@@ -122,7 +127,7 @@ def run_campaign(
         raise TactreeError(f"campaigns run on {' or '.join(CAMPAIGN_BACKENDS)}, not `{backend}`")
     spec_file = Path(spec_path).resolve()
     faults_file = Path(faults).resolve() if faults is not None else None
-    spec = tactree.load(spec_path)
+    spec = tactree.load(spec_path, overrides=overrides)
     if ablate:
         spec = ablate_recovery(spec)
     create_backend(backend, spec, seed, tactree.load_faults(faults_file) if faults_file else None).close()
@@ -135,13 +140,13 @@ def run_campaign(
         raise TactreeError(f"{out}: cannot create the campaign folder: {exc.strerror or exc}") from exc
     width = max(3, len(str(trials - 1)))
     jobs = [TrialJob(i, seed + i, str(spec_file), backend, str((out / f"trial-{i:0{width}d}-s{seed + i}.mcap").resolve()),
-                     str(faults_file) if faults_file else None, ablate) for i in range(trials)]
+                     str(faults_file) if faults_file else None, ablate, tuple((overrides or {}).items()), rate) for i in range(trials)]
     start = time.perf_counter()
     with _ray(workers, address) as slots:
         done = _run_jobs(jobs, min(slots, trials), progress)
     return CampaignResult(spec=str(spec_path), backend=backend, seed=seed, workers=slots, ablate=ablate, out_dir=str(out),
                           trials=sorted(done, key=lambda t: t.trial), wall_time=time.perf_counter() - start,
-                          faults=None if faults is None else str(faults))
+                          faults=None if faults is None else str(faults), vars=dict(overrides or {}), rate=rate)
 
 
 @contextmanager
@@ -215,4 +220,4 @@ def _record(job: TrialJob, reply: dict[str, Any], round_trip: float) -> Trial:
     r = reply["result"]
     return Trial(job.trial, job.seed, r["status"], r.get("sim_time", 0.0), r.get("wall_time", 0.0), job.log,
                  max(0.0, round_trip - reply["worker_time"]), r.get("failure"), r.get("recoveries", {}), r.get("groups", {}),
-                 r.get("truth", {}))
+                 r.get("truth", {}), r.get("outcomes", {}), r.get("metrics", {}))

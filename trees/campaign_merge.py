@@ -1,7 +1,7 @@
 """Adding up campaigns run in slices (``tactree bench … --seed S`` several times, or on several machines) into one,
 from their ``--json`` files: ``tactree bench-merge``.
 
-The slices must be of the same spec, backend, faults file and ablation, with no seed in two of them; the trials are renumbered
+The slices must be of the same spec, backend, faults file, ablation, ``--var`` values and tick rate, with no seed in two of them; the trials are renumbered
 in the order given, keeping their seeds and logs. Since a trial's outcome depends only on its seed and the code,
 the sum is the campaign ``tactree bench --seed S --trials N`` over the same seeds would have given; only the wall
 time differs (the slices' wall times add up).
@@ -18,7 +18,7 @@ from tactree.trees.diagnostics import Diagnostics, Location
 
 __all__ = ["load_campaign", "merge_campaigns"]
 
-SAME = ("spec", "backend", "ablate", "faults")
+SAME = ("spec", "backend", "ablate", "faults", "vars", "rate")
 """What every slice of one campaign must share."""
 
 
@@ -45,7 +45,7 @@ def load_campaign(path: Path, diags: Diagnostics) -> CampaignResult | None:
 
 def merge_campaigns(paths: list[Path]) -> CampaignResult:
     """One campaign of the trials of the ``--json`` files ``paths``; raises :class:`~tactree.errors.SpecError` naming the file
-    that cannot be read or does not fit the first (another spec, backend, faults file or ablation; seeds already seen)."""
+    that cannot be read or does not fit the first (another spec, backend, faults file, ablation, vars or rate; seeds already seen)."""
     diags = Diagnostics()
     loaded = [(path, load_campaign(path, diags)) for path in paths]
     diags.raise_if_any()
@@ -68,4 +68,4 @@ def merge_campaigns(paths: list[Path]) -> CampaignResult:
     trials = [dataclasses.replace(t, trial=i) for i, t in enumerate(t for _, part in parts for t in part.trials)]
     return CampaignResult(first.spec, first.backend, min(t.seed for t in trials), max(part.workers for _, part in parts),
                           first.ablate, ", ".join(part.out_dir for _, part in parts), trials,
-                          sum(part.wall_time for _, part in parts), first.faults)
+                          sum(part.wall_time for _, part in parts), first.faults, first.vars, first.rate)

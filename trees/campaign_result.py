@@ -39,6 +39,10 @@ class Trial:
     groups: dict[str, str] = field(default_factory=dict)
     truth: dict[str, Any] = field(default_factory=dict)
     """The simulator's ground truth after the run (``sim`` only; see :meth:`~tactree.sim.truth.GroundTruth.audit`)."""
+    outcomes: dict[str, str] = field(default_factory=dict)
+    """Each group's last message (:attr:`~tactree.trees.runner.RunResult.outcomes`)."""
+    metrics: dict[str, dict[str, float]] = field(default_factory=dict)
+    """The figures its skills measured (:attr:`~tactree.trees.runner.RunResult.metrics`)."""
 
 
 def wilson_interval(k: int, n: int, z: float = 1.959963984540054) -> tuple[float, float]:
@@ -78,6 +82,10 @@ class CampaignResult:
     wall_time: float
     faults: str | None = None
     """The ``--faults`` file the trials drew their faults from (``None``: the spec's or the cell's own)."""
+    vars: dict[str, str] = field(default_factory=dict)
+    """The spec's ``vars:`` the campaign replaced (``--var NAME=VALUE``)."""
+    rate: float = 50.0
+    """The trials' tick rate [Hz]."""
 
     @classmethod
     def from_json(cls, data: dict[str, Any]) -> CampaignResult:
@@ -86,9 +94,11 @@ class CampaignResult:
         ``TypeError`` on a dict of another shape."""
         failures = {f["trial"]: {"path": f["node"], "reason": f["reason"]} for f in data["failures"]}
         trials = [Trial(t["trial"], t["seed"], t["status"], t["sim_time"], t["wall_time"], t["log"], t["ray_overhead"],
-                        failures.get(t["trial"]), t["recoveries"], t["groups"], t["truth"]) for t in data["per_trial"]]
+                        failures.get(t["trial"]), t["recoveries"], t["groups"], t["truth"], t.get("outcomes", {}),
+                        t.get("metrics", {}))
+                  for t in data["per_trial"]]
         return cls(data["spec"], data["backend"], data["seed"], data["workers"], data["ablate"], data["out_dir"], trials,
-                   data["wall_time"], data.get("faults"))
+                   data["wall_time"], data.get("faults"), dict(data.get("vars", {})), float(data.get("rate", 50.0)))
 
     @property
     def successes(self) -> int:
@@ -102,6 +112,25 @@ class CampaignResult:
                 row = out.setdefault(name, {"trials": 0, "successes": 0})
                 row["trials"] += status != "NOT_RUN"
                 row["successes"] += status == "SUCCESS"
+        return out
+
+    def metrics(self) -> dict[str, dict[str, dict[str, float]]]:
+        """Per skill and figure it measured (:attr:`Trial.metrics`): over the trials that have it (finite values),
+        ``n``, ``median``, ``mean``, ``min`` and ``max``."""
+        values: dict[str, dict[str, list[float]]] = {}
+        for t in self.trials:
+            for node, figures in t.metrics.items():
+                for name, value in figures.items():
+                    if value is not None and math.isfinite(value):
+                        values.setdefault(node, {}).setdefault(name, []).append(float(value))
+        out: dict[str, dict[str, dict[str, float]]] = {}
+        for node, figures in values.items():
+            out[node] = {}
+            for name, v in figures.items():
+                ordered = sorted(v)
+                mid = len(ordered) // 2
+                median = ordered[mid] if len(ordered) % 2 else (ordered[mid - 1] + ordered[mid]) / 2
+                out[node][name] = {"n": len(v), "median": median, "mean": sum(v) / len(v), "min": ordered[0], "max": ordered[-1]}
         return out
 
     def recoveries(self) -> dict[str, dict[str, int]]:
@@ -193,15 +222,17 @@ class CampaignResult:
     def to_json(self) -> dict[str, Any]:
         n, k = len(self.trials), self.successes
         per_trial = [{"trial": t.trial, "seed": t.seed, "status": t.status, "sim_time": t.sim_time, "wall_time": t.wall_time,
-                      "ray_overhead": t.overhead, "log": t.log, "groups": t.groups, "recoveries": t.recoveries, "truth": t.truth}
+                      "ray_overhead": t.overhead, "log": t.log, "groups": t.groups, "recoveries": t.recoveries, "truth": t.truth,
+                      "outcomes": t.outcomes, "metrics": t.metrics}
                      for t in self.trials]
         return {"spec": self.spec, "backend": self.backend, "seed": self.seed, "trials": n, "successes": k, "success_rate": k / n,
                 "wilson95": list(wilson_interval(k, n)), "groups": self.groups(), "failures": self.failures(),
-                "failure_groups": self.failure_groups(), "recoveries": self.recoveries(), "per_trial": per_trial,
+                "failure_groups": self.failure_groups(), "recoveries": self.recoveries(), "metrics": self.metrics(), "per_trial": per_trial,
                 "locked": self.locked(), "all_locked": self.all_locked(), "clips_retained": self.clips_retained(),
                 "false_successes": self.false_successes(), "partial_clips": self.partial_clips(),
                 "partial_successes": self.partial_successes(), "times": self.times(), "wall_time": self.wall_time,
-                "workers": self.workers, "ablate": self.ablate, "faults": self.faults, "out_dir": self.out_dir}
+                "workers": self.workers, "ablate": self.ablate, "faults": self.faults, "vars": self.vars, "rate": self.rate,
+                "out_dir": self.out_dir}
 
     def summary(self) -> Group:
         """The campaign as rich tables: outcome, groups, failures, recoveries, times."""
@@ -218,6 +249,9 @@ class CampaignResult:
         head.add_row("Ray overhead per trial", f"mean {t['overhead_mean']:.3f} s, max {t['overhead_max']:.3f} s")
         head.add_row("campaign wall time", f"{self.wall_time:.1f} s on {self.workers} worker{'s' if self.workers != 1 else ''}")
         head.add_row("faults", self.faults or "the spec's or the cell's own")
+        if self.vars:
+            head.add_row("vars", ", ".join(f"{k}={v}" for k, v in self.vars.items()))
+        head.add_row("tick rate", f"{self.rate:g} Hz")
         head.add_row("logs", self.out_dir)
         parts: list[Table] = [head]
         parts.append(_table("groups (the root's children; of the trials each ran in)", ("group", "succeeded", "rate"),
@@ -227,6 +261,11 @@ class CampaignResult:
                             [(str(g["count"]), g["node"], g["example"], _ids(g["trials"])) for g in self.failure_groups()]))
         parts.append(_table("recoveries", ("node", "ran", "succeeded", "rescued the trial"),
                             [(name, f"{r['ran']}/{n}", str(r["succeeded"]), str(r["rescued"])) for name, r in self.recoveries().items()]))
+        figures = self.metrics()
+        if figures:
+            parts.append(_table("what the skills measured (over the trials that reached it)", ("node", "figure", "trials", "median", "min – max"),
+                                [(node, name, str(r["n"]), f"{r['median']:.3g}", f"{r['min']:.3g} – {r['max']:.3g}")
+                                 for node, rows in figures.items() for name, r in rows.items()]))
         if any(t.truth for t in self.trials):
             false = self.false_successes()
             rows = [(b, f"{c}/{n}") for b, c in self.locked().items()]

@@ -6,17 +6,21 @@ All problems of all stages are reported together in one
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from pathlib import Path
+
+import yaml
 
 from tactree.errors import TactreeError
 from tactree.registry import Registry, default_registry
 from tactree.sim.cell_description import DEFAULT_CELL, Cell, load_cell
-from tactree.trees.diagnostics import Diagnostics, did_you_mean
+from tactree.trees.diagnostics import Diagnostics, Location, did_you_mean
 from tactree.trees.model import Spec
 from tactree.trees.resolve import Document, inside_root, load_document, resolve_tree
+from tactree.trees.source import Located
 from tactree.trees.validate import validate_tree
 
-__all__ = ["load_spec", "shipped_cells"]
+__all__ = ["load_spec", "parse_var", "shipped_cells"]
 
 
 def shipped_cells() -> dict[str, Path]:
@@ -47,13 +51,43 @@ def _cell_path(doc: Document, root: Path, diags: Diagnostics) -> Path | None:
     return target
 
 
-def load_spec(path: str | Path, registry: Registry | None = None) -> Spec:
-    """Load, resolve and validate the spec at ``path``; raises :class:`~tactree.errors.SpecError`."""
+def parse_var(text: str) -> tuple[str, str]:
+    """``NAME=VALUE`` of a ``--var`` option; raises :class:`TactreeError` without the ``=``."""
+    name, sep, value = text.partition("=")
+    if not sep or not name.strip():
+        raise TactreeError(f"--var takes NAME=VALUE, not `{text}`")
+    return name.strip(), value
+
+
+def _override_vars(doc: Document, overrides: Mapping[str, str], diags: Diagnostics) -> None:
+    """Replace the values of ``vars:`` entries (``--var NAME=VALUE``, the value read as YAML: ``4`` is a number).
+    A name the spec does not declare is an error at its ``vars:`` (or its top); a replaced value keeps the entry's
+    position, so a bad value is reported where the variable is declared."""
+    for name, text in overrides.items():
+        if name not in doc.vars:
+            where = next(iter(doc.vars.values())).loc if doc.vars else Location(doc.file, 1, 1)
+            hint = did_you_mean(name, doc.vars) if doc.vars else " (it has no `vars:`)"
+            diags.error(where, "vars", f"--var {name}: the spec declares no variable `{name}`{hint}")
+            continue
+        try:
+            value = yaml.safe_load(text)
+        except yaml.YAMLError:
+            value = text
+        if not isinstance(value, (str, int, float, bool)) and value is not None:
+            value = text
+        doc.vars[name] = Located(value, doc.vars[name].loc)
+
+
+def load_spec(path: str | Path, registry: Registry | None = None, overrides: Mapping[str, str] | None = None) -> Spec:
+    """Load, resolve and validate the spec at ``path``, with ``overrides`` replacing its ``vars:`` values;
+    raises :class:`~tactree.errors.SpecError`."""
     registry = registry or default_registry()
     diags = Diagnostics()
     spec_path = Path(path)
     root = spec_path.resolve().parent
     doc = load_document(spec_path, root, diags, shown_as=str(path))
+    if doc is not None and overrides:
+        _override_vars(doc, overrides, diags)
     cell: Cell | None = None
     tree = None
     keys: set[str] = set()

@@ -65,6 +65,14 @@ _TOP: dict[str, tuple[str, tuple[str, ...]]] = {
         "std_msgs/Header header\nstring model\nstring[] states\nfloat64[] probabilities\nuint32 most_likely",
         ("std_msgs/Header", "builtin_interfaces/Time"),
     ),
+    "tactree_msgs/GraspLoop": (
+        "# One tick of a shared-autonomy grasp (thesis Fig. 5.1): the grip strength fed back and its band, the\n"
+        "# operator's intent before and after the deadband (Eq. 5.11-5.12), the two motors' duty cycles, each\n"
+        "# sensorized finger's gain (Eq. 5.3) and risk of instability (Sec. 5.5.5; NaN where undefined), sEMG dropouts.\n"
+        "std_msgs/Header header\nfloat64 target\nfloat64 tolerance\nfloat64 strength\nfloat64 sigma\nfloat64 sigma_db\n"
+        "float64 duty_under\nfloat64 duty_over\nstring[] fingers\nfloat64[] gains\nfloat64[] risk\nuint32 dropouts",
+        ("std_msgs/Header", "builtin_interfaces/Time"),
+    ),
     "tactree_msgs/Gain": (
         "# A scalar gain of a controller (e.g. the HMM-modulated shared-autonomy gain).\n"
         "std_msgs/Header header\nstring name\nfloat64 gain",

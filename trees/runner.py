@@ -48,6 +48,7 @@ class _Tally:
     """
 
     def __init__(self, root: Behaviour) -> None:
+        self.root = root
         outer: dict[int, Behaviour] = {}
         inner: dict[int, Behaviour] = {}
         for b in root.iterate():  # children before parents: the last behaviour of a spec node is its outermost
@@ -88,6 +89,16 @@ class _Tally:
                 out[name] = "FAILURE" if self.ran[first + i] or b.status is not Status.INVALID else "NOT_RUN"
         return out
 
+    def final_metrics(self) -> dict[str, dict[str, float]]:
+        """The figures each skill of the tree measured in its last run, by label (repeats numbered)."""
+        skills = [b for b in self.root.iterate() if getattr(b, "metrics", None)]
+        return {name: dict(b.metrics) for name, b in zip(_unique(_label(b) for b in skills), skills, strict=True)}
+
+    def final_messages(self) -> dict[str, str]:
+        """Each group's last message (read before the tree is halted): a skill's report of what it did (a grasp's
+        completion time, overshoot, effort …) or why it failed; empty for a group that never ran."""
+        return {name: str(b.feedback_message or "") for name, b in zip(self.group_names, self.groups, strict=True)}
+
 
 def _label(b: Behaviour) -> str:
     spec = getattr(b, "tactree_spec", None)
@@ -124,6 +135,10 @@ class RunResult:
     """Per ``recovery: true`` node (by its blame path): ``{"ran", "succeeded"}``."""
     groups: dict[str, GroupStatus] = field(default_factory=dict)
     """Per direct child of the root composite (by label): how it ended."""
+    outcomes: dict[str, str] = field(default_factory=dict)
+    """Per direct child of the root composite (by label): its last message."""
+    metrics: dict[str, dict[str, float]] = field(default_factory=dict)
+    """Per skill that measured any (by label): the figures of its last run (:attr:`SkillBehaviour.metrics`)."""
 
     def to_json(self) -> dict[str, Any]:
         return {
@@ -138,6 +153,8 @@ class RunResult:
             "warnings": self.warnings,
             "recoveries": self.recoveries,
             "groups": self.groups,
+            "outcomes": self.outcomes,
+            "metrics": self.metrics,
         }
 
 
@@ -206,7 +223,7 @@ def run_tree(
         final = root.status
         sim_time = backend.clock.now()
         tip = root.tip() or root
-        groups = tally.final_groups()
+        groups, outcomes, metrics = tally.final_groups(), tally.final_messages(), tally.final_metrics()
         if final == Status.RUNNING or forced_reason is not None:
             root.stop(Status.INVALID)
         left = len(backend.active_commands())
@@ -228,6 +245,8 @@ def run_tree(
         seed=seed,
         recoveries=tally.recoveries(),
         groups=groups,
+        outcomes=outcomes,
+        metrics=metrics,
     )
     if watch is not None:
         watch.finish(result.to_json())

@@ -2,8 +2,12 @@
 
 :class:`SensorSampler` reads every sensor a backend offers — wrist F/T and
 tool pose of each arm, finger joints, taxels and fingertip proximity of each
-gripper, point clouds of each camera — at a fixed rate of run time and turns
-each reading into a ROS 2 message (a plain dict that the CDR encoder takes).
+gripper, the fingertip forces or taxel pads of each hand, point clouds of each
+camera — at a fixed rate of run time and turns each reading into a ROS 2
+message (a plain dict that the CDR encoder takes). The estimates skills report
+to the run's perception state (a grasp loop's intent and gains, phase
+posteriors: :meth:`~tactree.perception.guard_state.Perception.report`) are
+sampled with them.
 :func:`scalars` flattens a message, written or read back, into the named
 scalar signals that plots, the viewer and blame use (``/left/wrench.force.norm``),
 so a live run and its replay show the same signals under the same names.
@@ -30,6 +34,9 @@ __all__ = [
     "tactile_topic",
     "proximity_topic",
     "finger_topic",
+    "fingertip_topic",
+    "grasp_topic",
+    "phase_topic",
     "PROXIMITY_RANGE",
 ]
 
@@ -55,6 +62,21 @@ def tactile_topic(gripper: str) -> str:
 
 def proximity_topic(gripper: str) -> str:
     return f"/{gripper}/gripper/proximity"
+
+
+def fingertip_topic(hand: str, finger: str) -> str:
+    """A hand's sensorized finger: its 3-axis force (WrenchStamped, sensor frame) or its taxel pad (TactileArray)."""
+    return f"/{hand}/{finger}/tip"
+
+
+def grasp_topic(hand: str) -> str:
+    """A shared-autonomy grasp's loop state (``tactree_msgs/GraspLoop``), reported by the skill."""
+    return f"/{hand}/grasp"
+
+
+def phase_topic(hand: str, finger: str) -> str:
+    """The phase posterior of one finger's HMM (``tactree_msgs/HmmPosterior``), reported by the skill."""
+    return f"/{hand}/{finger}/phase"
 
 
 def cloud_topic(camera: str) -> str:
@@ -144,6 +166,21 @@ class SensorSampler:
                          {"header": _header(stamp, f"{name}_fingertip"), "radiation_type": 1, "field_of_view": 0.44,
                           "min_range": PROXIMITY_RANGE[0], "max_range": PROXIMITY_RANGE[1],
                           "range": math.inf if distance is None else float(np.float32(distance))})
+        for name, hand in self.backend.hands.items():
+            readings = np.asarray(hand.tactile(), dtype=float)
+            for finger, reading in zip(hand.fingers, readings, strict=True):
+                frame = f"{name}_{finger}_tip"
+                if hand.taxel_pitch is None:
+                    yield Sample(fingertip_topic(name, finger), "geometry_msgs/WrenchStamped",
+                                 {"header": _header(stamp, frame), "wrench": {"force": _xyz(tuple(reading)), "torque": _xyz((0.0, 0.0, 0.0))}})
+                else:
+                    side = int(round(math.sqrt(reading.size)))
+                    volts = reading.astype(np.float32).astype(float)
+                    yield Sample(fingertip_topic(name, finger), "tactree_msgs/TactileArray",
+                                 {"header": _header(stamp, frame), "rows": side, "cols": side, "pitch": hand.taxel_pitch,
+                                  "voltages": volts.tolist(), "indicator": math.nan})
+        for topic, datatype, frame, fields in self._perception.reports():
+            yield Sample(topic, datatype, {"header": _header(stamp, frame), **fields})
 
 
 def _cloud(points: np.ndarray, t: float) -> dict[str, Any]:
@@ -174,6 +211,14 @@ def _range(msg: Any) -> dict[str, float]:
     return {"range": value if math.isfinite(value) else math.nan}
 
 
+def _grasp_loop(msg: Any) -> dict[str, float]:
+    out = {k: float(_get(msg, k)) for k in ("target", "tolerance", "strength", "sigma", "sigma_db", "duty_under", "duty_over", "dropouts")}
+    for finger, gain, risk in zip(_get(msg, "fingers"), _get(msg, "gains"), _get(msg, "risk"), strict=True):
+        out[f"gain.{finger}"] = float(gain)
+        out[f"risk.{finger}"] = float(risk)
+    return out
+
+
 def _posterior(msg: Any) -> dict[str, float]:
     out = {f"p.{s}": float(p) for s, p in zip(_get(msg, "states"), _get(msg, "probabilities"), strict=True)}
     out["most_likely"] = float(_get(msg, "most_likely"))
@@ -188,6 +233,7 @@ _FLATTEN: dict[str, Callable[[Any], dict[str, float]]] = {
     "tactree_msgs/TactileArray": lambda m: {"indicator": float(_get(m, "indicator")), "voltage_max": float(max(_get(m, "voltages"), default=0.0))},
     "tactree_msgs/HmmPosterior": _posterior,
     "tactree_msgs/Gain": lambda m: {"gain": float(_get(m, "gain"))},
+    "tactree_msgs/GraspLoop": _grasp_loop,
 }
 
 

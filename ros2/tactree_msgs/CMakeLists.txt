@@ -9,6 +9,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/TactileArray.msg"
   "msg/HmmPosterior.msg"
   "msg/Gain.msg"
+  "msg/GraspLoop.msg"
   DEPENDENCIES std_msgs
 )
 

@@ -23,3 +23,17 @@ def test_a_slower_grasp_lasts_longer_and_a_deeper_one_presses_harder() -> None:
     finals = [np.linalg.norm(record_grasp("ar10", c, 3600.0).finger("thumb")[-20:], axis=1).mean() for c in (0.3, 0.6, 0.9)]
     assert np.all(np.diff(finals) > 0.3)
     assert np.linalg.norm(fast.finger("thumb")[:20], axis=1).max() < 0.1  # open at the start
+
+
+def test_the_shipped_velocity_force_models_are_the_ones_the_cycles_train() -> None:
+    """``bench/train_phase_models.py`` wrote ``task_specs/models/ar10_vf6_*.json`` from the 12 simulated grasp–release
+    cycles (§6.3.2): training again gives the same models, so the shipped files are not stale."""
+    from tactree.perception.phase_model_file import load_phase_model
+    from tactree.sim.grasp_dataset import cycle_dataset, train_cycle_models
+    from tests.conftest import TASK_SPECS
+
+    trained = train_cycle_models(cycle_dataset("ar10"))
+    for finger, model in zip(("thumb", "index", "middle"), trained, strict=True):
+        shipped = load_phase_model(TASK_SPECS / "models" / f"ar10_vf6_{finger}.json", features=2, gains=6).model
+        np.testing.assert_allclose(shipped.hmm.means_, model.hmm.means_, rtol=1e-9)
+        np.testing.assert_allclose(shipped.hmm.transmat_, model.hmm.transmat_, rtol=1e-9, atol=1e-12)

@@ -48,3 +48,28 @@ def test_motors_take_duties_and_stop_silences_them(backend: HandBackend) -> None
     assert human.duty == {"under": 0.0, "over": 0.0}
     raw, cues = human.calibration()
     assert raw.shape[1] == 8 and set(cues) == {"rest", "open", "close"}
+
+
+def test_a_reading_is_one_per_stamp_and_extra_reads_change_nothing() -> None:
+    """The skill and the run log read the same noisy tactile frame at a stamp, and a reader at stamps the skill skips
+    (the log between skills) leaves the later readings as they were."""
+    cell = tactree.load(TASK_SPECS / "hitl_ar10_fixed_object.yaml").cell
+    quiet, busy = HandBackend(cell, seed=3), HandBackend(cell, seed=3)
+    readings = []
+    for k in range(6):
+        for world in (quiet, busy):
+            world.step(0.01)
+        if k % 2:
+            readings.append((quiet.hands["hand"].tactile(), busy.hands["hand"].tactile()))
+        else:
+            first = busy.hands["hand"].tactile()
+            np.testing.assert_array_equal(first, busy.hands["hand"].tactile())
+    for a, b in readings:
+        np.testing.assert_array_equal(a, b)
+    assert not np.array_equal(readings[0][0], readings[1][0])  # the noise is fresh at each stamp
+
+
+def test_a_per_trial_subject_is_the_seed_modulo_the_subjects() -> None:
+    cell = tactree.load(TASK_SPECS / "hitl_ar10_fixed_object.yaml").cell
+    assert cell.hand is not None and cell.hand.subject == "per_trial"
+    assert [HandBackend(cell, seed=s).human.operator.subject.index for s in (0, 3, 13)] == [0, 3, 3]

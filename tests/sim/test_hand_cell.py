@@ -65,3 +65,27 @@ def test_only_the_sim_backend_has_hands() -> None:
     spec = tactree.load(TASK_SPECS / "hitl_ar10_fixed_object.yaml")
     with pytest.raises(BackendError, match="hand cell: only backend `sim`"):
         create_backend("dryrun", spec)
+
+
+def test_the_ar10_cell_ships_the_six_state_velocity_force_models() -> None:
+    cell = load(TASK_SPECS / "cells" / "ar10_fixed_object.yaml")
+    assert cell.hand is not None
+    files = cell.hand.models_for(6, "velocity_force")
+    assert files is not None and len(files) == 3
+    assert cell.hand.models_for(6) is None  # not a tactile model
+
+
+def test_a_velocity_force_entry_must_hold_velocity_force_models(tmp_path: Path) -> None:
+    path = tmp_path / "hand.yaml"
+    files = ", ".join(str(MODELS / f"ar10_3_{f}.json") for f in ("thumb", "index", "middle"))
+    path.write_text("tactree_cell: 1\nname: test\nhand:\n  kind: ar10\n  phase_models:\n    - states: 3\n"
+                    f"      observation: velocity_force\n      files: [{files}]\n")
+    with pytest.raises(SpecError, match=r"ar10_3_thumb\.json:\d+:2: error: means: the model observes 3 features, but the sensor gives 2"):
+        load(path)
+
+
+def test_a_subject_that_is_not_drawn_is_refused_where_it_is_written(tmp_path: Path) -> None:
+    path = tmp_path / "hand.yaml"
+    path.write_text("tactree_cell: 1\nname: test\nhand:\n  kind: ar10\n  subject: 12\n")
+    with pytest.raises(SpecError, match=r"hand\.yaml:\d+:\d+: error: hand: .*subject 12 is not one of the 10 subjects"):
+        load(path)

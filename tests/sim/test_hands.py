@@ -55,3 +55,19 @@ def test_set_points_stay_within_the_servo_range() -> None:
     assert np.all(rig.setpoint == AR10_OPEN)
     rig.command_velocity(np.full(10, -1e6), 1.0)
     assert np.all(rig.setpoint == AR10_CLOSED) and np.all(rig.closure() == 1.0)
+
+
+def test_a_squeezed_ball_presses_along_each_fingertip_sensor_s_normal() -> None:
+    """The sensor normals the risk of instability splits the force with (§5.5.5): squeezing the ball, most of each
+    fingertip's force lies along its pad normal; the gripper's taxels have none."""
+    from tactree.perception.grasp_quality import risk_of_instability
+
+    rig = build_hand("ar10")
+    assert close_to(rig, 0.85) > 1.0
+    normals = rig.pad_normals
+    assert normals is not None and normals.shape == (3, 3)
+    np.testing.assert_allclose(np.linalg.norm(normals, axis=1), 1.0)
+    ri = risk_of_instability(rig.tactile(), normals)
+    assert ri[0] < 0.2 and np.all(ri < 0.6), ri  # the thumb faces the ball; index and middle meet it off-centre
+    gripper = build_hand("gripper")
+    assert gripper.pad_normals is None and gripper.taxel_pitch == pytest.approx(0.0044)

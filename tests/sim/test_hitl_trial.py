@@ -54,3 +54,13 @@ def test_a_constant_speed_reference_replaces_the_operator(thumb_index_middle: li
     assert set(np.round(np.abs(result.trace["sigma"]), 6)) <= {0.0, 0.1}
     with pytest.raises(ValueError, match="a subject or a reference speed"):
         fixed_object_trial("ar10", None, 1.0)
+
+
+def test_the_ar10_trial_reports_the_risk_of_instability_and_the_gripper_s_does_not(thumb_index_middle: list) -> None:
+    result = fixed_object_trial("ar10", SUBJECT, 1.5, models=thumb_index_middle, gains=evenly_spaced_gains(1.0, 4.0, 3),
+                                seed=3, record=True)
+    assert result.risk_max is not None and result.risk_final is not None and result.risk_max.shape == (3,)
+    assert 0 < result.risk_final[0] <= result.risk_max[0] < 1.0
+    assert np.nanmax(result.trace["risk"]) >= result.risk_max[0]  # the maximum counts from the band's lower bound only
+    gripper = fixed_object_trial("gripper", SUBJECT, 1.0, constant_gain=4.0, seed=3, timeout=5.0)
+    assert gripper.risk_max is None and gripper.risk_final is None

@@ -4,6 +4,7 @@ and is reported, and a grip past ``max_force`` fails the node with the value."""
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import numpy as np
@@ -44,7 +45,7 @@ def test_the_constant_gain_baseline_runs_in_the_same_tree(write_spec) -> None:
 def test_a_stalled_semg_stream_holds_the_hand_and_is_reported(write_spec) -> None:
     spec = one_grasp(write_spec, "ar10", target=1.5, timeout="60s")
     cell = spec.parent / "cells" / "hand.yaml"
-    cell.write_text(cell.read_text().replace("  subject: 0\n", "  subject: 0\n  emg_dropouts: [[1.0, 2.0]]\n"))
+    cell.write_text(re.sub(r"  subject: .*\n", "  subject: 0\n  emg_dropouts: [[1.0, 2.0]]\n", cell.read_text()))
     loaded = tactree.load(spec)
     backend = HandBackend(loaded.cell, seed=0)
     setpoints: list[tuple[float, np.ndarray]] = []
@@ -83,4 +84,57 @@ def test_a_state_count_the_cell_has_no_models_for_fails_clearly(write_spec) -> N
     text = spec.parent.joinpath("cells/hand.yaml").read_text()
     spec.parent.joinpath("cells/hand.yaml").write_text(text.split("    - states: 3")[0])  # only the 2-state models left
     result = tactree.run(spec, rate=100.0)
-    assert result.status == "FAILURE" and "no 3-state phase models (it has [2])" in str(result.failure)
+    assert result.status == "FAILURE" and "no 3-state phase models on tactile (it has 2 on tactile)" in str(result.failure)
+
+
+def test_the_ch6_velocity_force_models_drive_the_grasp_and_the_log_shows_the_loop(write_spec, tmp_path: Path) -> None:
+    """Six-state grasp–release HMMs on [v, ‖T‖] (§6.3.2) modulate the gain in a tree; the run log carries the loop's
+    grip strength, intent, gains and RI and each finger's phase posterior over the six named states."""
+    from tactree.trees.logread import read_log
+
+    spec = one_grasp(write_spec, "ar10", observation="velocity_force", states=6, target=1.4, timeout="60s")
+    log = tmp_path / "run.mcap"
+    result = tactree.run(spec, rate=100.0, log=log)
+    assert result.status == "SUCCESS", result.failure
+    assert "6 states on velocity_force" in result.outcomes["Grasp"]
+    record = read_log(log)
+    names = record.signal_names()
+    for signal in ("/hand/grasp.strength", "/hand/grasp.sigma_db", "/hand/grasp.gain.thumb", "/hand/grasp.risk.thumb",
+                   "/hand/thumb/phase.p.regulation", "/hand/thumb/phase.most_likely", "/hand/thumb/tip.force.norm"):
+        assert signal in names, signal
+    gains = {f["signals"].get("/hand/grasp.gain.thumb") for f in record.frames} - {None}
+    assert min(gains) < 2.0 and max(gains) > 3.9  # k_min in regulation, k_max in free motion and release
+    strength = [f["signals"]["/hand/grasp.strength"] for f in record.frames if "/hand/grasp.strength" in f["signals"]]
+    force = [f["signals"]["/hand/thumb/tip.force.norm"] for f in record.frames if "/hand/grasp.strength" in f["signals"]]
+    np.testing.assert_allclose(strength[5:], force[5:], atol=1e-4)  # the logged reading is the one the skill fed back
+
+
+def test_the_skill_reports_the_thesis_metrics(write_spec) -> None:
+    spec = one_grasp(write_spec, "ar10", target=1.5, timeout="60s")
+    result = tactree.run(spec, rate=100.0, seed=2)
+    assert result.status == "SUCCESS", result.failure
+    m = result.metrics["Grasp"]
+    assert 5.0 < m["completion_time"] < 60.0 and m["effort"] > 0
+    assert m["overshoot"] > -0.1  # the grip reached the band: f_os = peak − target
+    assert 0 < m["risk_max.thumb"] < 1.0 and {"risk_max.index", "risk_max.middle"} <= set(m)
+    assert f"T_c {m['completion_time']:.1f} s" in result.outcomes["Grasp"]
+
+
+def test_the_constant_speed_reference_needs_no_operator(write_spec) -> None:
+    """§5.5.4: σ = ±0.1 toward the band in place of the sEMG; the grip gets there and holds."""
+    spec = one_grasp(write_spec, "ar10", reference_speed=0.1, k_min=0.1, k_max=2.0, target=1.0, timeout="120s")
+    result = tactree.run(spec, rate=100.0)
+    assert result.status == "SUCCESS", result.failure
+    assert result.metrics["Grasp"]["effort"] == pytest.approx(0.1 * (result.metrics["Grasp"]["completion_time"] - 5.0), rel=0.5)
+    assert "emg_dropouts" not in result.metrics["Grasp"]
+
+
+@pytest.mark.parametrize("params, message", [
+    ({"observation": "velocity_force", "states": 3}, "the velocity–force HMMs have 6 states, not 3"),
+    ({"states": 6}, "6 states is the velocity–force model: set observation: velocity_force"),
+    ({"k_min": 5.0}, "k_min 5 is above k_max 4"),
+])
+def test_inconsistent_params_are_refused_at_validation(write_spec, params: dict, message: str) -> None:
+    spec = one_grasp(write_spec, "ar10", target=1.0, **params)
+    with pytest.raises(tactree.SpecError, match=r"\.yaml:\d+:\d+: error: .*" + re.escape(message)):
+        tactree.load(spec)

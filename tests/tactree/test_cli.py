@@ -98,6 +98,30 @@ def test_run_failure_exits_1_and_blames_the_node(write_spec, tmp_path: Path) -> 
     assert "Place LU11" in proc.stdout
 
 
+def test_run_takes_var_overrides_and_refuses_bad_ones(write_spec, tmp_path: Path) -> None:
+    spec = write_spec(
+        """
+        tactree: 1
+        vars:
+          connector: LU11
+        faults:
+          holder_offsets: {LU11: [0.004, 0, 0]}
+        tree:
+          skill: place_connector
+          connector: ${connector}
+        """
+    )
+    assert tactree("run", str(spec), "--backend", "dryrun", "--no-log").returncode == 1  # LU11's holder is 4 mm off
+    ok = tactree("run", str(spec), "--backend", "dryrun", "--no-log", "--var", "connector=LU10")
+    assert ok.returncode == 0, ok.stdout + ok.stderr
+    unknown = tactree("run", str(spec), "--backend", "dryrun", "--var", "conector=LU10")
+    assert unknown.returncode == 2 and "Traceback" not in unknown.stderr
+    (found,) = DIAGNOSTIC.finditer(unknown.stderr)
+    assert found["line"] == "3" and "--var conector: the spec declares no variable `conector`" in found["msg"]
+    malformed = tactree("run", str(spec), "--backend", "dryrun", "--var", "connector")
+    assert malformed.returncode == 2 and "--var takes NAME=VALUE, not `connector`" in malformed.stderr
+
+
 def test_run_of_an_invalid_spec_exits_2(write_spec) -> None:
     spec = write_spec("tactree: 1\ntree:\n  sequence:\n    - skill: nope\n")
     proc = tactree("run", str(spec), "--backend", "dryrun")

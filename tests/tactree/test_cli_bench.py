@@ -165,3 +165,25 @@ def test_a_campaign_joins_a_ray_cluster_with_address(ray_head: str, write_spec: 
     assert (data["trials"], data["successes"], data["workers"]) == (2, 2, 1)  # the head's one CPU
     assert data["recoveries"] == {SETTLE: {"ran": 2, "succeeded": 2, "rescued": 2}}
     assert all(Path(t["log"]).is_file() for t in data["per_trial"])
+
+
+def test_a_hitl_campaign_meets_one_operator_per_seed_and_tabulates_the_skills_figures(tmp_path: Path) -> None:
+    """``tactree bench`` on a shipped hand-cell spec, with ``--var`` and ``--rate``: each trial's seed picks its
+    simulated operator, and the grasp metrics of §5.5.1 / §5.5.5 come back per trial and summed up."""
+    from tests.conftest import TASK_SPECS
+
+    out = tmp_path / "bench.json"
+    proc = tactree("bench", str(TASK_SPECS / "hitl_ar10_fixed_object.yaml"), "--trials", "2", "--workers", "1", "--rate", "100",
+                   "--var", "controller=constant_gain", "--out-dir", str(tmp_path / "logs"), "--json", str(out), cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    data = json.loads(out.read_text(encoding="utf-8"))
+    assert (data["vars"], data["rate"]) == ({"controller": "constant_gain"}, 100.0)
+    first = data["metrics"]["Grasp to 1.0 N"]
+    assert first["completion_time"]["n"] == 2 and first["risk_max.thumb"]["n"] == 2
+    assert all("constant_gain" in t["outcomes"]["Grasp to 1.0 N"] or "timed out" in t["outcomes"]["Grasp to 1.0 N"]
+               for t in data["per_trial"])
+    efforts = [t["metrics"]["Grasp to 1.0 N"]["effort"] for t in data["per_trial"]]
+    assert efforts[0] != efforts[1]  # two operators, two grasps
+    assert "what the skills measured" in proc.stdout and "controller=constant_gain" in proc.stdout
+    bad = tactree("bench", str(TASK_SPECS / "hitl_ar10_fixed_object.yaml"), "--trials", "1", "--var", "gain=2", cwd=tmp_path)
+    assert bad.returncode == 2 and "the spec declares no variable `gain`" in bad.stderr and "Traceback" not in bad.stderr

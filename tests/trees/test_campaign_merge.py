@@ -3,6 +3,7 @@ is one campaign over all the seeds, and files that do not fit are refused with t
 
 from __future__ import annotations
 
+import dataclasses
 import json
 from pathlib import Path
 
@@ -82,3 +83,30 @@ def test_unreadable_files_are_refused_with_their_positions(tmp_path: Path) -> No
         f"{tmp_path / 'missing.json'}:1:1: error: no such file",
         f"{other}:1:1: error: not a `tactree bench --json` file: no `failures`",
     ]
+
+
+def test_campaigns_of_other_vars_or_tick_rates_do_not_add_up(tmp_path: Path) -> None:
+    a = _campaign(100, "S")
+    a.vars, a.rate = {"controller": "constant_gain"}, 100.0
+    b = _campaign(101, "S")
+    b.vars, b.rate = {"controller": "shared_autonomy"}, 50.0
+    first, second = _write(tmp_path, "a.json", a), _write(tmp_path, "b.json", b)
+    with pytest.raises(SpecError) as caught:
+        merge_campaigns([first, second])
+    assert [d.format() for d in caught.value.diagnostics] == [
+        f"{second}:1:1: error: vars is {{'controller': 'shared_autonomy'}}, but {{'controller': 'constant_gain'}} in {first}",
+        f"{second}:1:1: error: rate is 50.0, but 100.0 in {first}",
+    ]
+    same = _campaign(102, "F")
+    same.vars, same.rate = dict(a.vars), 100.0
+    merged = merge_campaigns([first, _write(tmp_path, "c.json", same)])
+    assert (merged.vars, merged.rate) == ({"controller": "constant_gain"}, 100.0)
+
+
+def test_the_skills_figures_are_summed_up_over_the_trials_that_have_them() -> None:
+    result = _campaign(100, "SSF")
+    figures = ({"completion_time": 8.0, "risk_max.thumb": 0.1}, {"completion_time": 12.0}, {"completion_time": 60.0, "risk_max.thumb": 0.3})
+    result.trials = [dataclasses.replace(t, metrics={"Grasp": f}) for t, f in zip(result.trials, figures, strict=True)]
+    summary = CampaignResult.from_json(json.loads(json.dumps(result.to_json(), allow_nan=False))).metrics()
+    assert summary["Grasp"]["completion_time"] == {"n": 3, "median": 12.0, "mean": pytest.approx(80 / 3), "min": 8.0, "max": 60.0}
+    assert summary["Grasp"]["risk_max.thumb"]["n"] == 2 and summary["Grasp"]["risk_max.thumb"]["median"] == pytest.approx(0.2)

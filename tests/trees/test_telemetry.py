@@ -121,3 +121,38 @@ def test_logging_the_tactile_array_changes_nothing_the_guards_see(backend, monke
     indicator = RunContext(backend).perception.indicator("left")
     assert indicator.rest == pytest.approx([0.0, 0.0])  # no frame of the log's was taken for the rest
     assert indicator.value == pytest.approx(0.0)
+
+
+def test_a_grasp_loop_round_trips_and_flattens_per_finger() -> None:
+    message = {"header": {"stamp": {"sec": 1, "nanosec": 0}, "frame_id": "hand"}, "target": 1.5, "tolerance": 0.1, "strength": 1.42,
+               "sigma": -0.2, "sigma_db": -0.15, "duty_under": 0.08, "duty_over": 0.0, "fingers": ["thumb", "index"],
+               "gains": [2.5, 4.0], "risk": [0.05, math.nan], "dropouts": 1}
+    flat = scalars("/hand/grasp", "tactree_msgs/GraspLoop", _roundtrip("tactree_msgs/GraspLoop", message))
+    assert flat["/hand/grasp.strength"] == pytest.approx(1.42) and flat["/hand/grasp.sigma_db"] == pytest.approx(-0.15)
+    assert flat["/hand/grasp.gain.thumb"] == 2.5 and flat["/hand/grasp.gain.index"] == 4.0
+    assert flat["/hand/grasp.risk.thumb"] == 0.05 and math.isnan(flat["/hand/grasp.risk.index"])
+    assert flat["/hand/grasp.dropouts"] == 1.0
+
+
+def test_a_hand_s_fingertips_and_the_skill_s_reports_are_sampled() -> None:
+    """A hand cell logs each sensorized finger's reading (forces on the AR10, taxel pads on the gripper) and whatever
+    a skill reported to the run's perception state, stamped at the sampling instant."""
+    from tactree.sim.hand_backend import HandBackend
+    from tests.conftest import TASK_SPECS
+
+    for device, datatype in (("ar10", "geometry_msgs/WrenchStamped"), ("gripper", "tactree_msgs/TactileArray")):
+        world = HandBackend(tactree.load(TASK_SPECS / f"hitl_{device}_fixed_object.yaml").cell, seed=0)
+        ctx = RunContext(world)
+        ctx.perception.report("/hand/grasp", "tactree_msgs/Gain", "hand", {"name": "lambda", "gain": 2.0})
+        world.step(0.02)
+        samples = SensorSampler(world).sample(world.clock.now())
+        tips = [s for s in samples if s.topic.endswith("/tip")]
+        assert [s.topic for s in tips] == [f"/hand/{f}/tip" for f in world.hands["hand"].fingers]
+        assert {s.datatype for s in tips} == {datatype}
+        (report,) = [s for s in samples if s.topic == "/hand/grasp"]
+        assert report.message["gain"] == 2.0 and report.message["header"]["stamp"] == tips[0].message["header"]["stamp"]
+        if device == "gripper":
+            assert (tips[0].message["rows"], tips[0].message["cols"], len(tips[0].message["voltages"])) == (5, 5, 25)
+        else:
+            reading = world.hands["hand"].tactile()[0]
+            assert tips[0].message["wrench"]["force"]["y"] == pytest.approx(reading[1])
