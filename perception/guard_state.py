@@ -141,9 +141,12 @@ class Perception:
         ``datatype`` on ``topic`` without its header: the run log samples it with the sensors, stamped then."""
         self._reports[topic] = (datatype, frame, fields)
 
-    def reports(self) -> list[tuple[str, str, str, dict[str, Any]]]:
-        """The latest report on each topic: (topic, datatype, frame, fields)."""
-        return [(topic, *entry) for topic, entry in self._reports.items()]
+    def take_reports(self) -> list[tuple[str, str, str, dict[str, Any]]]:
+        """The latest report on each topic since the last call, (topic, datatype, frame, fields), and forget them:
+        a skill that stopped reporting (it ended) leaves no stale value in the log."""
+        out = [(topic, *entry) for topic, entry in self._reports.items()]
+        self._reports.clear()
+        return out
 
     def forget(self, key: Hashable) -> None:
         """Drop guard ``key``'s memory, so its next evaluation judges afresh (its node starts again)."""

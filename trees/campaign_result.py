@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import math
 import re
+import statistics
 from collections import Counter
 from dataclasses import dataclass, field
 from typing import Any
@@ -127,10 +128,7 @@ class CampaignResult:
         for node, figures in values.items():
             out[node] = {}
             for name, v in figures.items():
-                ordered = sorted(v)
-                mid = len(ordered) // 2
-                median = ordered[mid] if len(ordered) % 2 else (ordered[mid - 1] + ordered[mid]) / 2
-                out[node][name] = {"n": len(v), "median": median, "mean": sum(v) / len(v), "min": ordered[0], "max": ordered[-1]}
+                out[node][name] = {"n": len(v), "median": statistics.median(v), "mean": statistics.fmean(v), "min": min(v), "max": max(v)}
         return out
 
     def recoveries(self) -> dict[str, dict[str, int]]:

@@ -179,7 +179,7 @@ class SensorSampler:
                     yield Sample(fingertip_topic(name, finger), "tactree_msgs/TactileArray",
                                  {"header": _header(stamp, frame), "rows": side, "cols": side, "pitch": hand.taxel_pitch,
                                   "voltages": volts.tolist(), "indicator": math.nan})
-        for topic, datatype, frame, fields in self._perception.reports():
+        for topic, datatype, frame, fields in self._perception.take_reports():
             yield Sample(topic, datatype, {"header": _header(stamp, frame), **fields})
 
 

@@ -136,7 +136,7 @@ def test_a_grasp_loop_round_trips_and_flattens_per_finger() -> None:
 
 def test_a_hand_s_fingertips_and_the_skill_s_reports_are_sampled() -> None:
     """A hand cell logs each sensorized finger's reading (forces on the AR10, taxel pads on the gripper) and whatever
-    a skill reported to the run's perception state, stamped at the sampling instant."""
+    a skill reported to the run's perception state since the last sample, stamped at the sampling instant."""
     from tactree.sim.hand_backend import HandBackend
     from tests.conftest import TASK_SPECS
 
@@ -149,10 +149,12 @@ def test_a_hand_s_fingertips_and_the_skill_s_reports_are_sampled() -> None:
         tips = [s for s in samples if s.topic.endswith("/tip")]
         assert [s.topic for s in tips] == [f"/hand/{f}/tip" for f in world.hands["hand"].fingers]
         assert {s.datatype for s in tips} == {datatype}
+        reading = world.hands["hand"].tactile()[0]
         (report,) = [s for s in samples if s.topic == "/hand/grasp"]
         assert report.message["gain"] == 2.0 and report.message["header"]["stamp"] == tips[0].message["header"]["stamp"]
+        world.step(0.02)
+        assert not [s for s in SensorSampler(world).sample(world.clock.now()) if s.topic == "/hand/grasp"]  # reported once
         if device == "gripper":
             assert (tips[0].message["rows"], tips[0].message["cols"], len(tips[0].message["voltages"])) == (5, 5, 25)
         else:
-            reading = world.hands["hand"].tactile()[0]
             assert tips[0].message["wrench"]["force"]["y"] == pytest.approx(reading[1])
