@@ -157,6 +157,8 @@ class GraspHmmGain(SkillBehaviour):
             now = self.ctx.now()
             tactile = hand.tactile()
             if decoder is None:
+                if human is not None:
+                    human.emg()  # the operator is not read: drop what arrived rather than let it pile up
                 step = loop.tick(None, tactile, now, intent=reference_intent(band, strength, float(p.reference_speed)))
             else:
                 step = loop.tick(human.emg(), tactile, now)

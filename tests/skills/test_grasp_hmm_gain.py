@@ -123,8 +123,11 @@ def test_the_skill_reports_the_thesis_metrics(write_spec) -> None:
 def test_the_constant_speed_reference_needs_no_operator(write_spec) -> None:
     """§5.5.4: σ = ±0.1 toward the band in place of the sEMG; the grip gets there and holds."""
     spec = one_grasp(write_spec, "ar10", reference_speed=0.1, k_min=0.1, k_max=2.0, target=1.0, timeout="120s")
-    result = tactree.run(spec, rate=100.0)
+    loaded = tactree.load(spec)
+    backend = HandBackend(loaded.cell, seed=0)
+    result = tactree.run(loaded, backend=backend, rate=100.0)
     assert result.status == "SUCCESS", result.failure
+    assert backend.human.emg().shape[0] <= 10  # the unread sEMG was dropped tick by tick, not piled up
     assert result.metrics["Grasp"]["effort"] == pytest.approx(0.1 * (result.metrics["Grasp"]["completion_time"] - 5.0), rel=0.5)
     assert "emg_dropouts" not in result.metrics["Grasp"]
 
