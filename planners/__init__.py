@@ -1,5 +1,8 @@
 """Planners: nodes that compute in a worker and write their result to the blackboard.
 
+:mod:`tactree.planners.ga_path` is the genetic path planner of ch. 2 itself, :mod:`tactree.planners.plan_path_ga`
+its tree node, :mod:`tactree.planners.elastic_cords` the analytic spring model of its force source.
+
 :mod:`tactree.planners.timing` is motion planning of another kind, not a node: the TOPP-RA timing of the
 simulated arm's ``move_to`` lines.
 """
@@ -13,6 +16,7 @@ __all__ = ["register"]
 
 def register(registry: Registry) -> None:
     """Add the built-in planners to ``registry``."""
-    from tactree.planners import grasp_geometry
+    from tactree.planners import grasp_geometry, plan_path_ga
 
     registry.add(grasp_geometry.PLANNER, origin="tactree.planners")
+    registry.add(plan_path_ga.PLANNER, origin="tactree.planners")

@@ -178,6 +178,14 @@ class HandSetup(_Strict):
         return seed % self.subjects if self.subject == "per_trial" else self.subject
 
 
+class CordSpec(_Strict):
+    """An elastic cord of a cord cell (thesis §2.3): its fixed end and its stiffness; the other end hooks on the
+    arm's flange (``attach_cords``)."""
+
+    anchor: Annotated[list[Length], Field(min_length=3, max_length=3, description="the fixed end [m], in the arm's base frame")]
+    stiffness: Annotated[float, Field(gt=0, le=10000, description="spring constant K [N/m]")]
+
+
 class Cell(_Strict):
     """A validated cell description: a harness cell (board, connectors, branches, holders, clips) or a hand cell."""
 
@@ -189,6 +197,8 @@ class Cell(_Strict):
     holders: dict[str, Holder] = {}
     clips: dict[str, Clip] = {}
     hand: HandSetup | None = None
+    cords: dict[str, CordSpec] = Field(default_factory=dict, description="elastic cords by name: a cord cell (one UR5e at "
+                                       "the origin, thesis ch. 2)")
     arms: dict[str, ArmMount] = {}
     wire: WireModel = WireModel()
     camera: CameraSpec = CameraSpec()
@@ -198,8 +208,8 @@ class Cell(_Strict):
 
     @model_validator(mode="after")
     def _harness_or_hand(self) -> Cell:
-        if self.hand is None and self.board is None:
-            raise ValueError("a cell needs a `board` (a harness cell) or a `hand` (a hand cell)")
+        if self.hand is None and self.board is None and not self.cords:
+            raise ValueError("a cell needs a `board` (a harness cell), a `hand` (a hand cell) or `cords` (a cord cell)")
         return self
 
     def connector(self, branch: str) -> ConnectorType:

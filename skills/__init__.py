@@ -19,6 +19,8 @@ BUILTIN_SKILL_MODULES = (
     "release",
     "wait",
     "grasp_hmm_gain",
+    "attach_cords",
+    "follow_path",
 )
 
 

@@ -30,6 +30,8 @@ def create_backend(name: str, spec: Spec, seed: int | None = None, faults: Locat
     block = faults if faults is not None else spec.faults
     if spec.cell.hand is not None:
         return _hand_backend(name, spec, seed, block)
+    if spec.cell.cords and spec.cell.board is None:
+        return _cord_backend(name, spec, seed, block)
     if name == "dryrun":
         from tactree.sim.dryrun import DryrunBackend, DryrunFaults
 
@@ -62,6 +64,17 @@ def _hand_backend(name: str, spec: Spec, seed: int | None, block: Located | None
     from tactree.sim.hand_backend import HandBackend
 
     return HandBackend(spec.cell, seed)  # type: ignore[return-value]
+
+
+def _cord_backend(name: str, spec: Spec, seed: int | None, block: Located | None) -> Backend:
+    """The backend of a cord cell (thesis ch. 2): only ``sim`` has its arm and cords, and it takes no faults yet."""
+    if name != "sim":
+        raise BackendError(f"cell `{spec.cell.name}` is a cord cell: only backend `sim` simulates its arm and cords")
+    if block is not None:
+        raise BackendError(f"cell `{spec.cell.name}` is a cord cell, which takes no `faults` yet")
+    from tactree.sim.cord_backend import CordBackend
+
+    return CordBackend(spec.cell, seed)  # type: ignore[return-value]
 
 
 def _check_shift_targets(known: set[str], faults: SimFaults | None, block: Located | None) -> None:

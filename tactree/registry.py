@@ -136,13 +136,16 @@ class ConditionInfo:
 
 @dataclass(frozen=True)
 class PlannerInfo:
-    """A registered planner: ``compute`` runs in a worker thread; its result goes to ``out:``."""
+    """A registered planner: ``compute`` runs in a worker thread; its result goes to ``out:``. A ``cancellable``
+    planner's ``compute`` takes a third argument, a :class:`threading.Event` set when its node is halted, and should
+    return soon after."""
 
     name: str
     params: type[BaseModel]
-    compute: Callable[[BaseModel, RunContext], Any]
+    compute: Callable[..., Any]
     summary: str
     kind: Literal["planner"] = "planner"
+    cancellable: bool = False
 
 
 Info = SkillInfo | ConditionInfo | PlannerInfo

@@ -10,6 +10,7 @@ blackboard key under ``/tactree``.
 from __future__ import annotations
 
 import concurrent.futures
+import threading
 from typing import Any
 
 import py_trees
@@ -54,6 +55,7 @@ class PlannerBehaviour(py_trees.behaviour.Behaviour):
         self.ctx = ctx
         self.out = out
         self._future: concurrent.futures.Future[Any] | None = None
+        self._halt = threading.Event()
         self._error: str | None = None
         self._started = False
         self._read = blackboard_reader(self, binding.refs.values())
@@ -67,7 +69,9 @@ class PlannerBehaviour(py_trees.behaviour.Behaviour):
         self._started = True
         try:
             params = self.binding.resolve(self._read)
-            self._future = workers.submit(self.info.compute, params, self.ctx)
+            self._halt = threading.Event()
+            extra = (self._halt,) if self.info.cancellable else ()
+            self._future = workers.submit(self.info.compute, params, self.ctx, *extra)
             self.feedback_message = "computing"
         except Exception as exc:
             self._future = None
@@ -92,5 +96,6 @@ class PlannerBehaviour(py_trees.behaviour.Behaviour):
 
     def terminate(self, new_status: Status) -> None:
         if self._future is not None and not self._future.done():
-            self._future.cancel()
+            self._future.cancel()  # not started yet: it never will; running: a cancellable planner sees the event
+            self._halt.set()
         self._future = None

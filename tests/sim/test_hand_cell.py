@@ -54,7 +54,7 @@ def test_models_of_another_sensor_are_refused_in_their_own_file(tmp_path: Path) 
 def test_a_cell_needs_a_board_or_a_hand(tmp_path: Path) -> None:
     path = tmp_path / "empty.yaml"
     path.write_text("tactree_cell: 1\nname: nothing\n")
-    with pytest.raises(SpecError, match="a cell needs a `board` \\(a harness cell\\) or a `hand`"):
+    with pytest.raises(SpecError, match="a cell needs a `board` \\(a harness cell\\), a `hand` \\(a hand cell\\) or `cords`"):
         load(path)
 
 

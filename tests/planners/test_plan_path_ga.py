@@ -1,0 +1,79 @@
+"""``plan_path_ga`` in trees (thesis ch. 2): it plans against the cell's cords with the simulated arm or the spring
+model and writes the best path for ``follow_path``; bad parameters are refused when the spec is validated, at the
+node; and halting the node stops the search."""
+
+from __future__ import annotations
+
+import re
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import tactree
+from tactree.planners.plan_path_ga import PlanPathGa, plan_path_ga
+from tactree.sim.cord_backend import CordBackend
+from tests.conftest import TASK_SPECS
+
+
+def spec_text(**params: object) -> str:
+    lines = [f"      {k}: {v}" for k, v in {"start": "[0.5, -0.25, 0.35]", "end": "[0.5, 0.25, 0.35]", "f_max": "12N", **params}.items()]
+    return "\n".join(["tactree: 1", "cell: elastic_cords", "tree:", "  sequence:", "    - planner: plan_path_ga", "      name: Plan",
+                      *lines, "      out: best", "    - skill: follow_path", "      path: $best", ""])
+
+
+def test_the_shipped_spec_plans_and_follows_each_setup_in_simulation() -> None:
+    spec = tactree.load(TASK_SPECS / "ga_elastic_cords.yaml", overrides={"budget": "40"})
+    backend = CordBackend(spec.cell)
+    result = tactree.run(spec, backend=backend)
+    assert result.status == "SUCCESS", result.failure
+    assert set(result.metrics) == {"Follow the vertical path", "Follow the horizontal path", "Follow the two-cord path"}
+    assert 8.0 < result.metrics["Follow the two-cord path"]["peak_force"] < 12.0  # two cords of 10 N/m, about 0.45 m out
+    assert result.outcomes["Plan the vertical path"].startswith("vertical_path ← {'path': [[0.63, 0.11, 0.13]")
+
+
+@pytest.mark.parametrize("source", ["analytic", "sim"])
+def test_the_planner_lowers_the_fitness_against_the_cells_cords(source: str) -> None:
+    params = PlanPathGa(start=[0.5, -0.25, 0.35], end=[0.5, 0.25, 0.35], f_max=12.0, budget=80, force_source=source, cords=["horizontal"])
+    spec = tactree.load(TASK_SPECS / "ga_elastic_cords.yaml")
+    ctx = tactree.RunContext(CordBackend(spec.cell))
+    out = plan_path_ga(params, ctx, threading.Event())
+    path = np.array(out["path"])
+    assert path.shape == (7, 3) and np.allclose(path[0], [0.5, -0.25, 0.35]) and np.allclose(path[-1], [0.5, 0.25, 0.35])
+    assert out["paths_executed"] == 80 and out["fitness"] < out["first_fitness"] and 0 < out["improvement"] < 0.5
+    assert np.mean(path[1:-1, 0]) > 0.5  # bent toward the cord's anchor at x = 0.8
+
+
+def test_halting_stops_the_search() -> None:
+    params = PlanPathGa(start=[0.5, -0.25, 0.35], end=[0.5, 0.25, 0.35], f_max=12.0, budget=5000, force_source="sim", cords=["horizontal"])
+    ctx = tactree.RunContext(CordBackend(tactree.load(TASK_SPECS / "ga_elastic_cords.yaml").cell))
+    halt = threading.Event()
+    threading.Timer(2.0, halt.set).start()
+    start = time.perf_counter()
+    out = plan_path_ga(params, ctx, halt)
+    assert time.perf_counter() - start < 5.0 and out["paths_executed"] < 1000
+
+
+@pytest.mark.parametrize("params, message", [
+    ({"keep": 0.5}, "C_w + C_m + C_cr must be 1"),
+    ({"population": 30}, "is not a whole number of individuals"),
+    ({"sigma_final": "0.5m"}, "is above σ⁰"),
+    ({"points": 0}, "T must be at least 1"),
+    ({"end": "[0.5, -0.25, 0.35]"}, "A and B are the same point"),
+    ({"f_max": "0N"}, "F_max must be positive"),
+    ({"budget": 10}, "do not cover a first generation of 32"),
+])
+def test_bad_parameters_are_refused_at_validation_at_the_node(write_spec, params: dict, message: str) -> None:
+    path = write_spec(spec_text(**params))
+    with pytest.raises(tactree.SpecError) as caught:
+        tactree.load(path)
+    text = "\n".join(d.format() for d in caught.value.diagnostics)
+    assert re.search(r"spec\.yaml:5:7: error: .*" + re.escape(message), text), text
+
+
+def test_follow_path_refuses_a_value_that_is_not_a_path(write_spec) -> None:
+    path = write_spec("\n".join(["tactree: 1", "cell: elastic_cords", "vars:", "  bad: [[0.5, 0.1]]", "tree:", "  skill: follow_path",
+                                 "  path: ${bad}", ""]))
+    result = tactree.run(path)
+    assert result.status == "FAILURE" and "a path is two or more points [x, y, z]" in str(result.failure)
