@@ -23,6 +23,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from scipy import stats  # noqa: E402
 
 from tactree.planners.elastic_cords import Cord, SpringForces  # noqa: E402
 from tactree.planners.ga_path import GaSettings, GeneticPathPlanner  # noqa: E402
@@ -134,6 +135,10 @@ def main() -> None:
     ranks = np.argsort(np.argsort([[results[i, k][0].mean() for i in range(len(TABLE_2_1))] for k in STIFFNESS], axis=1), axis=1)
     print(f"  best over the three K (lowest summed mean): Exp-{overall + 1:02d}; Exp-12 ranks {[int(r[11]) + 1 for r in ranks]} of 16")
     out["best_overall"] = f"Exp-{overall + 1:02d}"
+    if overall != 11:
+        tests = {k: float(stats.mannwhitneyu(results[overall, k][0], results[11, k][0]).pvalue) for k in STIFFNESS}
+        print(f"  Exp-{overall + 1:02d} against Exp-12, Mann–Whitney U per K: " + ", ".join(f"K={k:g} p={p:.3g}" for k, p in tests.items()))
+        out["best_vs_exp12_p"] = tests
     # speed: the vectorised planner against the per-individual loop, on the same Exp-12 runs at K = 8
     s = settings(11)
     start = time.perf_counter()

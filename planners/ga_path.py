@@ -87,7 +87,9 @@ class GaSettings:
         if self.keep < max(self.mutate, self.cross):
             out.append(("keep", f"C_w ({self.keep:g}) must be at least max(C_m, C_cr) = {max(self.mutate, self.cross):g}"))
         n_keep, n_mutate, n_cross = self.counts
-        if n_keep + n_mutate + n_cross == self.population and n_mutate + n_cross == 0 and self.generations > 1:
+        if not out and n_keep + n_mutate + n_cross != self.population:
+            out.append(("keep", f"C_w N + C_m N + C_cr N = {n_keep + n_mutate + n_cross} individuals, not N = {self.population}"))
+        if n_mutate + n_cross == 0 and self.generations > 1:
             out.append(("mutate", "C_m and C_cr are both 0: no generation after the first would change"))
         if n_cross > 0 and n_keep < 2:
             out.append(("cross", "crossover needs at least two kept individuals (C_w · N ≥ 2)"))
@@ -187,7 +189,11 @@ class GaHistory:
 
 
 class GeneticPathPlanner:
-    """``runs`` independent runs of the planner for ``settings``, side by side, from one seed."""
+    """``runs`` independent runs of the planner for ``settings``, side by side, from one seed.
+
+    The population lives in fixed slots: a generation's order is an index (sorted by fitness), the parents are
+    gathered from their slots and the children written into the slots of the individuals that were not kept, so a
+    generation costs work in proportion to its new individuals, not to the whole population."""
 
     def __init__(self, settings: GaSettings, seed: int | None = 0, runs: int = 1) -> None:
         settings.check()
@@ -202,79 +208,77 @@ class GeneticPathPlanner:
         self.mu = line + self.rng.uniform(-1.0, 1.0, (runs, n, t, 3)) * sigma0
         self.sigma = np.full((runs, n), settings.delta * sigma0)
         self.scores = np.full((runs, n, t), np.nan)
-        """S_t per individual; NaN until its forces are measured."""
-        self.forces = np.full((runs, n, t, 3), np.nan)
+        """S_t per slot; NaN until its forces are measured."""
+        self.fitness = np.full((runs, n), np.nan)
+        """S per slot."""
+        self.order = np.tile(np.arange(n), (runs, 1))
+        """Slots from the best individual to the worst, per run (valid once a generation is measured)."""
+        self._pending = np.tile(np.arange(n), (runs, 1))
+        self._best_forces = np.full((runs, t, 3), np.nan)
         self.generation = 1
         self.evaluated = 0
         """Paths measured so far, per run."""
         self.history = GaHistory()
+        self._rows = np.arange(runs)[:, None]
 
     @property
     def done(self) -> bool:
         """The last generation is measured and sorted."""
-        return self.generation == self.settings.generations and not self._pending().size
-
-    def _pending(self) -> np.ndarray:
-        """Indices of the individuals (the same in every run) whose forces are not measured yet."""
-        return np.flatnonzero(np.isnan(self.scores[0, :, 0]))
+        return self.generation == self.settings.generations and self._pending.shape[1] == 0
 
     def ask(self) -> np.ndarray:
         """The paths to execute next, (R, k, T, 3): every individual not yet measured (k = 0 once done)."""
-        return self.mu[:, self._pending()].copy()
+        return self.mu[self._rows, self._pending]
 
     def tell(self, forces: np.ndarray) -> None:
         """The forces (R, k, T, 3) [N] measured at the key points of the paths :meth:`ask` gave; once the generation
-        is complete it is sorted and recorded, and the next one is bred unless this was the last."""
-        pending = self._pending()
+        is complete it is ranked and recorded, and the next one is bred unless this was the last."""
+        slots = self._pending
         f = np.asarray(forces, dtype=float)
-        if f.shape != (self.runs, pending.size, self.settings.points, 3):
-            raise ValueError(f"expected forces of shape {(self.runs, pending.size, self.settings.points, 3)}, got {f.shape}")
+        if f.shape != (self.runs, slots.shape[1], self.settings.points, 3):
+            raise ValueError(f"expected forces of shape {(self.runs, slots.shape[1], self.settings.points, 3)}, got {f.shape}")
         if not np.all(np.isfinite(f)):
             raise ValueError("a measured force is not a finite number")
-        phi = spacing_scores(self.mu[:, pending], self.start, self.end)
-        self.scores[:, pending] = point_fitness(phi, force_scores(f, self.settings.f_max))
-        self.forces[:, pending] = f
-        self.evaluated += pending.size
-        self._sort()
-        self.history.best_fitness.append(self.fitness[:, 0].copy())
-        self.history.best_path.append(self.mu[:, 0].copy())
-        self.history.best_forces.append(self.forces[:, 0].copy())
+        scores = point_fitness(spacing_scores(self.mu[self._rows, slots], self.start, self.end), force_scores(f, self.settings.f_max))
+        self.scores[self._rows, slots] = scores
+        self.fitness[self._rows, slots] = scores.sum(axis=-1)
+        self.evaluated += slots.shape[1]
+        self._pending = slots[:, :0]
+        self.order = np.argsort(self.fitness, axis=1, kind="stable")
+        best = self.order[:, 0]
+        measured_now = best[:, None] == slots  # a kept individual never changes: a new best is one measured now
+        which = np.argmax(measured_now, axis=1)
+        self._best_forces = np.where(measured_now.any(axis=1)[:, None, None], f[np.arange(self.runs), which], self._best_forces)
+        self.history.best_fitness.append(self.fitness[np.arange(self.runs), best])
+        self.history.best_path.append(self.mu[np.arange(self.runs), best])
+        self.history.best_forces.append(self._best_forces.copy())
         if self.generation < self.settings.generations:
             self._breed()
             self.generation += 1
 
-    @property
-    def fitness(self) -> np.ndarray:
-        """S per individual, (R, N); NaN where not measured."""
-        return self.scores.sum(axis=-1)
-
     def best(self) -> tuple[np.ndarray, np.ndarray]:
         """The best path of each run so far (R, T, 3) and its fitness (R,)."""
-        return self.mu[:, 0].copy(), self.fitness[:, 0].copy()
-
-    def _sort(self) -> None:
-        order = np.argsort(self.fitness, axis=1, kind="stable")
-        for name in ("mu", "sigma", "scores", "forces"):
-            value = getattr(self, name)
-            index = order.reshape(order.shape + (1,) * (value.ndim - 2))
-            setattr(self, name, np.take_along_axis(value, index, axis=1))
+        best = self.order[:, 0]
+        return self.mu[np.arange(self.runs), best], self.fitness[np.arange(self.runs), best]
 
     def _breed(self) -> None:
-        """Ω^{i+1} = Ω_w ∪ M(Ω_w[:C_m N]) ∪ Cr(Ω_w[:C_cr N], random other kept) (§2.2.5)."""
+        """Ω^{i+1} = Ω_w ∪ M(Ω_w[:C_m N]) ∪ Cr(Ω_w[:C_cr N], random other kept) (§2.2.5), the children in the slots
+        of the individuals not kept."""
         n_keep, n_mutate, n_cross = self.settings.counts
-        delta = self.settings.delta
-        mu_m, sigma_m = mutate(self.mu[:, :n_mutate], self.sigma[:, :n_mutate], self.scores[:, :n_mutate], delta, self.rng)
-        k = np.arange(n_cross)
-        partner = (k + 1 + self.rng.integers(0, n_keep - 1, (self.runs, n_cross))) % n_keep if n_cross else np.zeros((self.runs, 0), int)
-        mu_l = np.take_along_axis(self.mu, partner[..., None, None], axis=1)
-        scores_l = np.take_along_axis(self.scores, partner[..., None], axis=1)
-        mu_c, sigma_c = crossover(self.mu[:, :n_cross], mu_l, self.scores[:, :n_cross], scores_l, self.sigma[:, :n_cross], delta, self.rng)
-        t = self.settings.points
-        fresh = n_mutate + n_cross
-        self.mu = np.concatenate([self.mu[:, :n_keep], mu_m, mu_c], axis=1)
-        self.sigma = np.concatenate([self.sigma[:, :n_keep], sigma_m, sigma_c], axis=1)
-        self.scores = np.concatenate([self.scores[:, :n_keep], np.full((self.runs, fresh, t), np.nan)], axis=1)
-        self.forces = np.concatenate([self.forces[:, :n_keep], np.full((self.runs, fresh, t, 3), np.nan)], axis=1)
+        delta, rows = self.settings.delta, self._rows
+        parents = self.order[:, :n_mutate]
+        mu_m, sigma_m = mutate(self.mu[rows, parents], self.sigma[rows, parents], self.scores[rows, parents], delta, self.rng)
+        first = self.order[:, :n_cross]
+        offset = 1 + self.rng.integers(0, max(n_keep - 1, 1), (self.runs, n_cross))
+        second = np.take_along_axis(self.order, (np.arange(n_cross) + offset) % n_keep, axis=1)
+        mu_c, sigma_c = crossover(self.mu[rows, first], self.mu[rows, second], self.scores[rows, first], self.scores[rows, second],
+                                  self.sigma[rows, first], delta, self.rng)
+        free = self.order[:, n_keep:n_keep + n_mutate + n_cross]
+        self.mu[rows, free] = np.concatenate([mu_m, mu_c], axis=1)
+        self.sigma[rows, free] = np.concatenate([sigma_m, sigma_c], axis=1)
+        self.scores[rows, free] = np.nan
+        self.fitness[rows, free] = np.nan
+        self._pending = free
 
     def run(self, measure: Callable[[np.ndarray], np.ndarray], should_stop: Callable[[], bool] = lambda: False) -> GaHistory:
         """Ask, measure with ``measure`` (paths (..., T, 3) → forces (..., T, 3)) and tell until the last generation,

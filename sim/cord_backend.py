@@ -25,6 +25,7 @@ from tactree.sim.arm import CARTESIAN_ACCEL, JOINT_ACCEL_MAX
 from tactree.sim.cell_description import Cell
 from tactree.sim.cord_probe import TIMESTEP, CordWorld
 from tactree.sim.ik import Unreachable
+from tactree.sim.run_clock import RunClock
 from tactree.sim.ur5e import UR5E
 
 __all__ = ["CordBackend", "CordArm", "cell_cords", "WAYPOINT_STEP", "ARRIVAL_TOLERANCE"]
@@ -40,18 +41,10 @@ def cell_cords(cell: Cell) -> dict[str, Cord]:
     return {name: Cord(tuple(c.anchor), c.stiffness) for name, c in cell.cords.items()}  # type: ignore[arg-type]
 
 
-class _Clock:
-    def __init__(self) -> None:
-        self.t = 0.0
-
-    def now(self) -> float:
-        return self.t
-
-
 class CordArm:
     """The :class:`~tactree.backend.Arm` of a cord cell, with ``follow`` for whole paths."""
 
-    def __init__(self, name: str, world: CordWorld, clock: _Clock) -> None:
+    def __init__(self, name: str, world: CordWorld, clock: RunClock) -> None:
         self.name = name
         self.world = world
         self.clock = clock
@@ -142,7 +135,7 @@ class CordBackend:
             raise ValueError(f"cell `{cell.name}` has no cords")
         self.cell = cell
         self.seed = 0 if seed is None else int(seed)
-        self.clock = _Clock()
+        self.clock = RunClock()
         self.cord_names = tuple(cell.cords)
         self.world = CordWorld(list(cell_cords(cell).values()), seed=self.seed)
         self.world.attached[:] = False

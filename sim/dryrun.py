@@ -30,6 +30,7 @@ from tactree.perception.tactile_indicator import TAXEL_COLS, TAXEL_ROWS, taxel_c
 from tactree.planners.grasp_geometry import exit_heights
 from tactree.sim.cell_description import Cell, Holder
 from tactree.sim.command_ledger import CommandLedger
+from tactree.sim.run_clock import RunClock
 from tactree.trees.units import Duration, Force, Length
 
 __all__ = ["DryrunFaults", "DryrunBackend"]
@@ -65,14 +66,6 @@ class DryrunFaults(_Strict):
     signals: list[SignalFault] = []
     holder_offsets: dict[str, Annotated[list[Length], Field(min_length=3, max_length=3)]] = {}
     wrist_force: dict[str, Force] = {}
-
-
-@dataclass
-class _Clock:
-    t: float = 0.0
-
-    def now(self) -> float:
-        return self.t
 
 
 @dataclass
@@ -294,7 +287,7 @@ class DryrunBackend(CommandLedger):
     """Push back per metre a connector is driven past the bottom of its seat [N/m] (a rigid floor: 5 N in 0.25 mm)."""
 
     def __post_init__(self) -> None:
-        self.clock = _Clock()
+        self.clock = RunClock()
         self._issued: list[Command] = []
         self._counts: dict[tuple[str, str], int] = {}
         self._latched: dict[str, float] = {}

@@ -16,6 +16,7 @@ from tactree.perception.vibrotactile import pwm_on
 from tactree.sim.cell_description import Cell
 from tactree.sim.hands import HandRig, build_hand
 from tactree.sim.operator import SimulatedOperator, draw_subjects
+from tactree.sim.run_clock import RunClock
 
 __all__ = ["HandBackend", "SimHand", "OperatorInterface", "MOTORS"]
 
@@ -23,20 +24,12 @@ MOTORS = ("under", "over")
 """The vibration motors of the band encoding: under the band, over it (§5.4.2)."""
 
 
-class _Clock:
-    def __init__(self) -> None:
-        self.t = 0.0
-
-    def now(self) -> float:
-        return self.t
-
-
 class SimHand:
     """The :class:`~tactree.backend.Hand` of the simulation. A reading's sensor noise is drawn from a generator
     keyed by ``seed`` and the time stamp of ``clock``: whoever reads, and however often (the skill, the run log),
     the noise at a stamp is the same, so logging a run does not change it."""
 
-    def __init__(self, name: str, rig: HandRig, clock: _Clock, seed: int = 0) -> None:
+    def __init__(self, name: str, rig: HandRig, clock: RunClock, seed: int = 0) -> None:
         self.name = name
         self.rig = rig
         self.clock = clock
@@ -113,7 +106,7 @@ class HandBackend:
         setup = cell.hand
         self.cell = cell
         self.seed = 0 if seed is None else int(seed)
-        self.clock = _Clock()
+        self.clock = RunClock()
         rig = build_hand(setup.kind, self.seed)
         subjects = draw_subjects(setup.subjects, setup.subjects_seed)
         subject = setup.subject_for(self.seed)

@@ -29,9 +29,9 @@ def create_backend(name: str, spec: Spec, seed: int | None = None, faults: Locat
     """A fresh backend for ``spec``'s cell with faults applied: ``faults`` (a ``--faults`` file) over the spec's, over the cell's."""
     block = faults if faults is not None else spec.faults
     if spec.cell.hand is not None:
-        return _hand_backend(name, spec, seed, block)
+        return _own_world_backend("hand", name, spec, seed, block)
     if spec.cell.cords and spec.cell.board is None:
-        return _cord_backend(name, spec, seed, block)
+        return _own_world_backend("cord", name, spec, seed, block)
     if name == "dryrun":
         from tactree.sim.dryrun import DryrunBackend, DryrunFaults
 
@@ -55,23 +55,18 @@ def create_backend(name: str, spec: Spec, seed: int | None = None, faults: Locat
     raise BackendError(f"unknown backend `{name}`; choose one of {', '.join(BACKENDS)}")
 
 
-def _hand_backend(name: str, spec: Spec, seed: int | None, block: Located | None) -> Backend:
-    """The backend of a hand cell: only ``sim`` has hands, and a hand cell takes no faults yet."""
+def _own_world_backend(kind: str, name: str, spec: Spec, seed: int | None, block: Located | None) -> Backend:
+    """The backend of a hand cell (ch. 5–6) or a cord cell (ch. 2): only ``sim`` simulates them, and they take no
+    faults yet."""
+    what = {"hand": "its hand and operator", "cord": "its arm and cords"}[kind]
     if name != "sim":
-        raise BackendError(f"cell `{spec.cell.name}` is a hand cell: only backend `sim` simulates its hand and operator")
+        raise BackendError(f"cell `{spec.cell.name}` is a {kind} cell: only backend `sim` simulates {what}")
     if block is not None:
-        raise BackendError(f"cell `{spec.cell.name}` is a hand cell, which takes no `faults` yet")
-    from tactree.sim.hand_backend import HandBackend
+        raise BackendError(f"cell `{spec.cell.name}` is a {kind} cell, which takes no `faults` yet")
+    if kind == "hand":
+        from tactree.sim.hand_backend import HandBackend
 
-    return HandBackend(spec.cell, seed)  # type: ignore[return-value]
-
-
-def _cord_backend(name: str, spec: Spec, seed: int | None, block: Located | None) -> Backend:
-    """The backend of a cord cell (thesis ch. 2): only ``sim`` has its arm and cords, and it takes no faults yet."""
-    if name != "sim":
-        raise BackendError(f"cell `{spec.cell.name}` is a cord cell: only backend `sim` simulates its arm and cords")
-    if block is not None:
-        raise BackendError(f"cell `{spec.cell.name}` is a cord cell, which takes no `faults` yet")
+        return HandBackend(spec.cell, seed)  # type: ignore[return-value]
     from tactree.sim.cord_backend import CordBackend
 
     return CordBackend(spec.cell, seed)  # type: ignore[return-value]

@@ -72,8 +72,21 @@ def test_bad_parameters_are_refused_at_validation_at_the_node(write_spec, params
     assert re.search(r"spec\.yaml:5:7: error: .*" + re.escape(message), text), text
 
 
-def test_follow_path_refuses_a_value_that_is_not_a_path(write_spec) -> None:
-    path = write_spec("\n".join(["tactree: 1", "cell: elastic_cords", "vars:", "  bad: [[0.5, 0.1]]", "tree:", "  skill: follow_path",
-                                 "  path: ${bad}", ""]))
-    result = tactree.run(path)
-    assert result.status == "FAILURE" and "a path is two or more points [x, y, z]" in str(result.failure)
+def test_halting_the_node_stops_its_running_search(write_spec) -> None:
+    """The node's worker sees the halt (a real-time run, where nothing waits for the planner) and ends soon after."""
+    from py_trees.common import Status
+
+    from tactree.registry import default_registry
+    from tactree.trees.leaves import PlannerBehaviour
+
+    spec = tactree.load(write_spec(spec_text(budget=5000, force_source="sim")))
+    node = next(n for n in spec.tree.walk() if n.kind == "planner")
+    behaviour = PlannerBehaviour("Plan", default_registry().get("planner", "plan_path_ga"), node.binding, tactree.RunContext(CordBackend(spec.cell)), None)
+    behaviour.initialise()
+    future = behaviour._future
+    assert future is not None and behaviour.update() is Status.RUNNING
+    time.sleep(1.0)
+    halted = time.perf_counter()
+    behaviour.terminate(Status.INVALID)
+    result = future.result(timeout=10)
+    assert time.perf_counter() - halted < 2.0 and result["paths_executed"] < 1000

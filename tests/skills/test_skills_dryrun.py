@@ -74,12 +74,14 @@ NEEDS_A_HELD_PART = {"insert_connector"}
 """Skills that start from what an earlier skill left (a connector in the gripper); tested in a sequence below."""
 NEEDS_A_HAND = {"grasp_hmm_gain"}
 """Skills of a hand cell, which only ``sim`` has; tested there (``tests/skills/test_grasp_hmm_gain.py``)."""
+NEEDS_CORDS = {"attach_cords", "follow_path"}
+"""Skills of a cord cell, which only ``sim`` has; tested there (``tests/skills/test_follow_path.py``)."""
 
 
 def test_every_builtin_skill_has_a_success_case():
     builtins = Registry()
     tactree.skills.register(builtins)
-    assert set(SUCCESS_CASES) | NEEDS_A_HELD_PART | NEEDS_A_HAND == set(builtins.names("skill"))
+    assert set(SUCCESS_CASES) | NEEDS_A_HELD_PART | NEEDS_A_HAND | NEEDS_CORDS == set(builtins.names("skill"))
 
 
 def test_insert_connector_latches_a_connector_already_in_the_gripper(write_spec):
