@@ -3,7 +3,8 @@ the robot executes the planner's best path).
 
 The path is a list of points [m] (a planner's result, such as ``plan_path_ga``'s, or its ``path`` entry); the arm
 first moves to the path's first point, then follows the rest as one rest-to-rest trajectory under its joint speed
-and acceleration limits and ``speed`` along the path. The skill reports the largest wrist force felt on the way.
+and acceleration limits and ``speed`` along the path. The skill reports the mean and the largest wrist force felt
+on the way (the path's ends are fixed, so the mean is what a better path lowers).
 """
 
 from __future__ import annotations
@@ -44,15 +45,16 @@ class FollowPath(SkillBehaviour):
         points = _points(p.path)
         yield arm.move_to(Pose(tuple(points[0])), p.speed)  # type: ignore[arg-type]
         command = follow([Pose(tuple(q)) for q in points[1:]], p.speed)  # type: ignore[arg-type]
-        peak = 0.0
+        felt: list[float] = []
         while not command.done:
-            peak = max(peak, arm.wrench().force_norm)
-            self.feedback_message = f"following {len(points)} points, wrist force {arm.wrench().force_norm:.2f} N"
+            felt.append(arm.wrench().force_norm)
+            self.feedback_message = f"following {len(points)} points, wrist force {felt[-1]:.2f} N"
             yield None
         if command.status is not CommandStatus.SUCCEEDED:
             self.fail(command.reason or command.status.value)
-        self.metrics = {"peak_force": peak}
-        return f"followed {len(points)} points, largest wrist force {peak:.2f} N"
+        self.metrics = {"peak_force": max(felt, default=0.0), "mean_force": float(np.mean(felt)) if felt else 0.0}
+        return (f"followed {len(points)} points, wrist force {self.metrics['mean_force']:.2f} N on average, "
+                f"{self.metrics['peak_force']:.2f} N at most")
 
 
 def _points(value: Any) -> np.ndarray:

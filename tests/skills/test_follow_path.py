@@ -18,7 +18,9 @@ def test_the_arm_follows_a_path_pulled_by_the_hooked_cord(write_spec) -> None:
     backend = CordBackend(loaded.cell)
     result = tactree.run(loaded, backend=backend)
     assert result.status == "SUCCESS", result.failure
-    assert 4.0 < result.metrics["Follow"]["peak_force"] < 7.0  # 15 N/m, 0.3–0.45 m from the anchor
+    figures = result.metrics["Follow"]
+    assert 4.0 < figures["peak_force"] < 7.0  # 15 N/m, 0.3–0.45 m from the anchor
+    assert 3.0 < figures["mean_force"] < figures["peak_force"]
     assert abs(backend.arm.pose().p_world[1] - 0.2) < 0.003
     assert "followed 3 points" in result.outcomes["Follow"]
 
