@@ -86,8 +86,9 @@ class CordArm:
         qs, lengths, q, travelled = [self.world.q.copy()], [0.0], self.world.q.copy(), 0.0
         for a, b in zip(corners[:-1], corners[1:], strict=True):
             span = float(np.linalg.norm(b - a))
-            for k in range(1, max(1, int(np.ceil(span / WAYPOINT_STEP))) + 1):
-                frac = k / max(1, int(np.ceil(span / WAYPOINT_STEP)))
+            steps = max(1, int(np.ceil(span / WAYPOINT_STEP)))
+            for k in range(1, steps + 1):
+                frac = k / steps
                 q = self.world.solve(a + frac * (b - a), q)
                 qs.append(q)
                 lengths.append(travelled + frac * span)
@@ -100,6 +101,10 @@ class CordArm:
             self._motion[0].cancel()
         self._motion = None
         self.world.command(self.world.data.qpos[:6].copy())
+
+    def running(self) -> Command | None:
+        """The motion command in progress, if any."""
+        return self._motion[0] if self._motion is not None and not self._motion[0].done else None
 
     def control(self, t: float) -> None:
         """The set-points for run time ``t`` (every physics step)."""
@@ -162,8 +167,8 @@ class CordBackend:
         self.arm.update(self.clock.t)
 
     def active_commands(self) -> list[Command]:
-        m = self.arm._motion
-        return [m[0]] if m is not None and not m[0].done else []
+        running = self.arm.running()
+        return [] if running is None else [running]
 
     def stop_all(self) -> None:
         self.arm.stop()
