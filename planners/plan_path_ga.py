@@ -9,7 +9,7 @@ experiments did: each generation's new paths are executed and the forces at thei
 
 Its result (``out:``) is the best path A → μ → B as a list of points, with the first and final best fitness
 S^{1,1}, S^{1,G}, the improvement, and the number of paths executed. The parameters are checked against the rules
-of §2.2 when the spec is validated; halting the node stops the search at the next path.
+of §2.2 when the spec is validated; halting the node stops the search once the generation being measured is in.
 """
 
 from __future__ import annotations
