@@ -24,7 +24,7 @@ from tactree.perception.semg import EmgProcessor
 from tactree.perception.vibrotactile import BandEncoding, BandHold
 from tactree.sim.hands import HandKind, build_hand
 from tactree.sim.operator import SimulatedOperator, Subject
-from tactree.skills.shared_autonomy import SharedAutonomyLoop, reference_intent
+from tactree.skills.shared_autonomy import GraspFigures, SharedAutonomyLoop, reference_intent
 
 __all__ = ["TrialResult", "fixed_object_trial", "TICK", "HOLD_TIME", "PROBABILITY_CUTOFF"]
 
@@ -83,12 +83,13 @@ def fixed_object_trial(kind: HandKind, subject: Subject | None, target: float, *
     held = BandHold(band, HOLD_TIME)
     normals = rig.pad_normals
     risk = None if normals is None else RiskTracker(normals, target - band.tolerance)
-    t, effort, overshoot, strength = 0.0, 0.0, -np.inf, 0.0
+    figures = GraspFigures(target, rig.fingers, 0.0, risk)
+    t, strength = 0.0, 0.0
     trace: dict[str, list[float]] = {"t": [], "strength": [], "sigma": [], "gain": [], "state": [], "risk": []}
 
     def result(success: bool, at: float) -> TrialResult:
-        return TrialResult(success, at, overshoot, effort, None if risk is None else risk.maximum, None if risk is None else risk.final,
-                           {k: np.array(v) for k, v in trace.items()})
+        return TrialResult(success, at, figures.overshoot, figures.effort, None if risk is None else risk.maximum,
+                           None if risk is None else risk.final, {k: np.array(v) for k, v in trace.items()})
 
     while t < timeout:
         tactile = rig.tactile()
@@ -97,13 +98,11 @@ def fixed_object_trial(kind: HandKind, subject: Subject | None, target: float, *
         else:
             step = loop.tick(operator.emg(TICK, motors), tactile, t)
         strength = step.strength
-        ri = np.full(1, np.nan) if risk is None else risk.update(tactile, strength, t)
+        ri = figures.update(step, tactile, t, dt=TICK)
         rig.command_velocity(step.velocity, TICK)
         rig.step(TICK)
         motors = step.motors
         t += TICK
-        effort += abs(step.sigma) * TICK
-        overshoot = max(overshoot, step.strength - target)
         if record:
             posterior = None if phase is None else phase.forward.posterior
             state = -1 if posterior is None else int(np.argmax(np.atleast_2d(posterior)[0]))

@@ -47,7 +47,7 @@ from tactree.perception.velocity_force_hmm import velocity_force_gains
 from tactree.perception.vibrotactile import BandEncoding, BandHold
 from tactree.skills.base import Program, SkillBehaviour, skill
 from tactree.skills.common import SkillParams
-from tactree.skills.shared_autonomy import LoopStep, SharedAutonomyLoop, reference_intent
+from tactree.skills.shared_autonomy import GraspFigures, LoopStep, SharedAutonomyLoop, reference_intent
 from tactree.trees.telemetry import grasp_topic, phase_topic
 from tactree.trees.units import Duration
 
@@ -55,36 +55,6 @@ __all__ = ["GraspHmmGain", "GraspHmmGainParams", "MODEL_RATE"]
 
 MODEL_RATE = 100.0
 """Sample rate of phase models whose file does not say [Hz]."""
-
-
-class _GraspFigures:
-    """The §5.5.1 metrics of one grasp as it goes — completion time T_c, overshoot f_os = peak − target, effort
-    M_e = ∫|σ| dt — and each finger's RI_max (§5.5.5) where the fingertips measure 3-axis forces."""
-
-    def __init__(self, target: float, fingers: tuple[str, ...], start: float, risk: RiskTracker | None) -> None:
-        self.target, self.fingers, self.start, self.risk = target, fingers, start, risk
-        self.now, self.peak, self.effort = start, 0.0, 0.0
-
-    def update(self, step: LoopStep, tactile: np.ndarray, now: float) -> np.ndarray:
-        """Fold in one tick; returns RI per finger now (NaN where undefined)."""
-        self.effort += abs(step.sigma) * (now - self.now)
-        self.now, self.peak = now, max(self.peak, step.strength)
-        if self.risk is None:
-            return np.full(len(self.fingers), np.nan)
-        return self.risk.update(tactile, step.strength, now)
-
-    def metrics(self, dropouts: int | None) -> dict[str, float]:
-        """The figures so far (RI_max only where defined; the sEMG dropouts where an operator is read)."""
-        out = {"completion_time": self.now - self.start, "overshoot": self.peak - self.target, "effort": self.effort}
-        if self.risk is not None:
-            out.update({f"risk_max.{f}": float(v) for f, v in zip(self.fingers, self.risk.maximum, strict=True) if np.isfinite(v)})
-        if dropouts is not None:
-            out["emg_dropouts"] = float(dropouts)
-        return out
-
-    def summary(self) -> str:
-        ri = "" if self.risk is None else ", RI_max " + " / ".join(f"{f} {v:.3f}" for f, v in zip(self.fingers, self.risk.maximum, strict=True))
-        return f"T_c {self.now - self.start:.1f} s, f_os {self.peak - self.target:+.2f}, M_e {self.effort:.2f}{ri}"
 
 
 class GraspHmmGainParams(SkillParams):
@@ -150,7 +120,7 @@ class GraspHmmGain(SkillBehaviour):
         loop = SharedAutonomyLoop(decoder, hand.synergy, hand.joint_fingers, band, phase=phase, constant_gain=p.k_max,
                                   observation=p.observation)
         held = BandHold(band, p.hold)
-        figures = _GraspFigures(p.target, hand.fingers, self.ctx.now(),
+        figures = GraspFigures(p.target, hand.fingers, self.ctx.now(),
                                 None if hand.pad_normals is None else RiskTracker(hand.pad_normals, p.target - p.tolerance))
         strength = 0.0
         while True:

@@ -21,11 +21,12 @@ from typing import Literal
 
 import numpy as np
 
+from tactree.perception.grasp_quality import RiskTracker
 from tactree.perception.intent_decoder import IntentDecoder
 from tactree.perception.phase_gain import PhaseGain
 from tactree.perception.vibrotactile import BandEncoding, grip_strength, pwm_on
 
-__all__ = ["SharedAutonomyLoop", "LoopStep", "reference_intent"]
+__all__ = ["SharedAutonomyLoop", "LoopStep", "GraspFigures", "reference_intent"]
 
 
 def reference_intent(band: BandEncoding, strength: float, speed: float) -> float:
@@ -100,3 +101,40 @@ class SharedAutonomyLoop:
             return tactile
         strength = np.linalg.norm(np.asarray(tactile, dtype=float), axis=1)
         return np.stack([np.full(strength.shape, -sigma_db), strength], axis=1)
+
+
+class GraspFigures:
+    """The §5.5.1 metrics of one grasp as it goes — completion time T_c, overshoot f_os = peak − target, effort
+    M_e = ∫|σ| dt — and each finger's RI_max (§5.5.5) where the fingertips measure 3-axis forces (``risk``); the
+    grasp skill and the bench trial (:mod:`tactree.sim.hitl_trial`) both keep them here."""
+
+    def __init__(self, target: float, fingers: tuple[str, ...], start: float, risk: RiskTracker | None) -> None:
+        self.target, self.fingers, self.start, self.risk = target, fingers, start, risk
+        self.now, self.peak, self.effort = start, 0.0, 0.0
+
+    def update(self, step: LoopStep, tactile: np.ndarray, now: float, dt: float | None = None) -> np.ndarray:
+        """Fold in one tick at run time ``now`` whose intent held for ``dt`` [s] (default: since the last tick);
+        returns RI per finger now (NaN where undefined)."""
+        self.effort += abs(step.sigma) * (now - self.now if dt is None else dt)
+        self.now, self.peak = now, max(self.peak, step.strength)
+        if self.risk is None:
+            return np.full(len(self.fingers), np.nan)
+        return self.risk.update(tactile, step.strength, now)
+
+    @property
+    def overshoot(self) -> float:
+        """f_os = max(f_ext) − target so far."""
+        return self.peak - self.target
+
+    def metrics(self, dropouts: int | None) -> dict[str, float]:
+        """The figures so far (RI_max only where defined; the sEMG dropouts where an operator is read)."""
+        out = {"completion_time": self.now - self.start, "overshoot": self.overshoot, "effort": self.effort}
+        if self.risk is not None:
+            out.update({f"risk_max.{f}": float(v) for f, v in zip(self.fingers, self.risk.maximum, strict=True) if np.isfinite(v)})
+        if dropouts is not None:
+            out["emg_dropouts"] = float(dropouts)
+        return out
+
+    def summary(self) -> str:
+        ri = "" if self.risk is None else ", RI_max " + " / ".join(f"{f} {v:.3f}" for f, v in zip(self.fingers, self.risk.maximum, strict=True))
+        return f"T_c {self.now - self.start:.1f} s, f_os {self.overshoot:+.2f}, M_e {self.effort:.2f}{ri}"
