@@ -20,6 +20,13 @@ step:
   contact at one constant speed; it succeeds when its setpoint has travelled
   the whole way.
 
+``follow`` plays a joint trajectory as it is given (the way a joint
+trajectory controller does, for ``tactree serve``'s FollowJointTrajectory
+action): its points are interpolated linearly, and it succeeds when its last
+point's time has passed. :func:`plan_motion` and :func:`settle_verdict` are
+the planning and the settling rule of ``move_to``/``move_linear``, shared
+with the ros2 backend, which plans on its side and sends the trajectory.
+
 The F/T sensor reads the wrench the tool receives from the world: the
 MuJoCo force/torque sensor at the flange minus the tool's own weight, tared
 once at start-up as a real sensor is zeroed (so a grasped part's weight
@@ -42,7 +49,7 @@ from tactree.sim.ik import ArmIK, LinePlan, Unreachable
 from tactree.sim.scene import ArmParts
 from tactree.sim.spatial import TOOL_DOWN, matrix_rpy, rpy_matrix
 
-__all__ = ["SimArm", "CARTESIAN_ACCEL", "JOINT_ACCEL_MAX"]
+__all__ = ["SimArm", "CARTESIAN_ACCEL", "JOINT_ACCEL_MAX", "JointPath", "plan_motion", "settle_verdict"]
 
 CARTESIAN_ACCEL = 0.8
 """Largest TCP acceleration of a Cartesian move [m/s²] (UR's ``movel`` defaults to 1.2 m/s²)."""
@@ -131,6 +138,52 @@ class _ConstantSpeedLine:
         return plan.q[i - 1] + frac * (plan.q[i] - plan.q[i - 1])
 
 
+class JointPath:
+    """A joint trajectory as a controller plays it: setpoints linearly interpolated between timed points."""
+
+    def __init__(self, times: np.ndarray, q: np.ndarray) -> None:
+        self.times = np.asarray(times, dtype=float)
+        self.q = np.asarray(q, dtype=float)
+        self.duration = float(self.times[-1])
+
+    def at(self, t: float) -> np.ndarray:
+        """Joint setpoints [rad] ``t`` [s] after the start."""
+        i = int(np.clip(np.searchsorted(self.times, t, side="right"), 1, len(self.times) - 1)) if len(self.times) > 1 else 0
+        if i == 0:
+            return self.q[0].copy()
+        t0, t1 = self.times[i - 1], self.times[i]
+        frac = min(max((t - t0) / (t1 - t0), 0.0), 1.0) if t1 > t0 else 1.0
+        return self.q[i - 1] + frac * (self.q[i] - self.q[i - 1])
+
+
+def plan_motion(ik: ArmIK, setpoint: np.ndarray, p_goal: np.ndarray, r_goal: np.ndarray, speed: float, guarded: bool,
+                timestep: float) -> _Timing:
+    """The timed joint motion of ``move_to`` (free, TOPP-RA) or ``move_linear`` (``guarded``, constant speed) from
+    ``setpoint`` to the TCP pose ``p_goal``/``r_goal``; raises :class:`~tactree.errors.MotionError` with the reason
+    when the line cannot be reached or timed."""
+    plan = ik.plan_line(setpoint, p_goal, r_goal)
+    speed = max(float(speed), 1e-4)
+    qd_max = np.asarray(ik.kin.qd_max)
+    if guarded:
+        return _ConstantSpeedLine(plan, speed, qd_max)
+    return time_parameterise(plan.q, plan.s, qd_max, np.asarray(JOINT_ACCEL_MAX), speed, CARTESIAN_ACCEL, timestep)
+
+
+def settle_verdict(error: float, waited: float) -> tuple[CommandStatus, str]:
+    """Where a ``move_to`` stands once its setpoint arrived: the TCP ``error`` [m] from the target after ``waited`` [s].
+
+    RUNNING while it may still settle; SUCCEEDED within :data:`SETTLE_TOLERANCE`, or within
+    :data:`BLOCKED_DISTANCE` after :data:`SETTLE_TIMEOUT`; FAILED (held back by contact) beyond it.
+    """
+    if error <= SETTLE_TOLERANCE:
+        return CommandStatus.SUCCEEDED, ""
+    if waited < SETTLE_TIMEOUT:
+        return CommandStatus.RUNNING, ""
+    if error <= BLOCKED_DISTANCE:
+        return CommandStatus.SUCCEEDED, ""
+    return CommandStatus.FAILED, f"stopped {error * 1e3:.1f} mm short of its target (held back by contact)"
+
+
 class SimArm:
     """Arm ``parts.name`` of a :class:`~tactree.sim.backend.SimBackend`."""
 
@@ -150,8 +203,6 @@ class SimArm:
         self._torque_adr = model.sensor(f"{self.name}/ft_torque").adr[0]
         self._bias = np.asarray(bias, dtype=float)
         self._noise_sigma = noise_sigma
-        self._qd_max = np.asarray(self.ik.kin.qd_max)
-        self._qdd_max = np.asarray(JOINT_ACCEL_MAX)
         self._motion: _Motion | None = None
         self._setpoint = data.qpos[self._qadr].copy()
         self._tare_mass = 0.0
@@ -209,29 +260,37 @@ class SimArm:
         self._setpoint = self.data.qpos[self._qadr].copy()
         self.data.ctrl[self._act] = self._setpoint
 
+    def follow(self, times: np.ndarray, q: np.ndarray) -> Command:
+        """Play the joint trajectory ``q`` (points, 6) [rad] at ``times`` (points,) [s] from now; it succeeds when the
+        last point's time has passed (the FollowJointTrajectory action of ``tactree serve``)."""
+        cmd = self._begin("follow_joint_trajectory", q[-1])
+        if not cmd.done:
+            self._motion = _Motion(cmd, JointPath(times, q), float(self.data.time), True, np.zeros(3))
+        return cmd
+
+    @property
+    def setpoint(self) -> np.ndarray:
+        """The joint servos' current setpoints [rad]."""
+        return self._setpoint.copy()
+
     # -- motion ----------------------------------------------------------------
-    def _start(self, kind: str, p_goal: np.ndarray, r_goal: np.ndarray, speed: float, guarded: bool) -> Command:
-        cmd = self._issue(Command(self.name, kind, details={"target": tuple(float(v) for v in p_goal)}))
+    def _begin(self, kind: str, goal: np.ndarray) -> Command:
+        """Issue a new motion command, cancelling the running one."""
+        cmd = self._issue(Command(self.name, kind, details={"target": tuple(float(v) for v in goal)}))
         if self._motion is not None:
             self._motion.command.cancel()
             self._motion = None
+        return cmd
+
+    def _start(self, kind: str, p_goal: np.ndarray, r_goal: np.ndarray, speed: float, guarded: bool) -> Command:
+        cmd = self._begin(kind, p_goal)
         if cmd.done:
             return cmd
         try:
-            plan = self.ik.plan_line(self._setpoint, p_goal, r_goal)
-        except Unreachable as exc:
+            timing = plan_motion(self.ik, self._setpoint, p_goal, r_goal, speed, guarded, float(self.model.opt.timestep))
+        except (Unreachable, TimingError) as exc:
             cmd.status, cmd.reason = CommandStatus.FAILED, f"{self.name} arm: {exc}"
             return cmd
-        speed = max(float(speed), 1e-4)
-        timing: _Timing
-        if guarded:
-            timing = _ConstantSpeedLine(plan, speed, self._qd_max)
-        else:
-            try:
-                timing = time_parameterise(plan.q, plan.s, self._qd_max, self._qdd_max, speed, CARTESIAN_ACCEL, float(self.model.opt.timestep))
-            except TimingError as exc:
-                cmd.status, cmd.reason = CommandStatus.FAILED, f"{self.name} arm: {exc}"
-                return cmd
         self._motion = _Motion(cmd, timing, float(self.data.time), guarded, p_goal)
         return cmd
 
@@ -260,13 +319,9 @@ class SimArm:
             return
         error = float(np.linalg.norm(self.data.site_xpos[self._tcp] - m.target))
         m.settle_since = t if m.settle_since is None else m.settle_since
-        if error <= SETTLE_TOLERANCE:
-            m.command.status = CommandStatus.SUCCEEDED
-        elif t - m.settle_since >= SETTLE_TIMEOUT:
-            if error <= BLOCKED_DISTANCE:
-                m.command.status = CommandStatus.SUCCEEDED
-            else:
-                m.command.status = CommandStatus.FAILED
-                m.command.reason = f"{self.name} arm stopped {error * 1e3:.1f} mm short of its target (held back by contact)"
+        status, reason = settle_verdict(error, t - m.settle_since)
+        if status is not CommandStatus.RUNNING:
+            m.command.status = status
+            m.command.reason = f"{self.name} arm {reason}" if reason else ""
         if m.command.done:
             self._motion = None

@@ -26,7 +26,7 @@ import numpy as np
 from tactree.backend import FINGERTIP_DEPTH, TOF_HEIGHT
 from tactree.sim.ur5e import ENV_COLLISION, WIRE_COLLISION
 
-__all__ = ["GripperParts", "GunParts", "add_gripper", "add_taping_gun", "PAD_HALF", "FINGER_STROKE"]
+__all__ = ["GripperParts", "GunParts", "add_gripper", "add_taping_gun", "tool_tcp", "PAD_HALF", "FINGER_STROKE"]
 
 PAD_HALF = np.array([0.0042, 0.0015, 0.0113])
 """Half sizes of the tactile pad [m]: 8.4 mm across, 3 mm thick, 22.6 mm along the finger (§3.3.2)."""
@@ -61,6 +61,8 @@ _PALM_LENGTH = 0.06
 _FINGER_LENGTH = 0.062
 _PAD_CENTRE = _FINGER_LENGTH - FINGERTIP_DEPTH
 """The pad ends 2.7 mm short of the fingertip, where the fingernail teeth are."""
+_GUN_MOUTH_Z = 0.13
+"""Height of the taping gun's mouth (its TCP) over the flange [m]."""
 _GRIP = ENV_COLLISION
 _GRIP_AFFINITY = ENV_COLLISION | WIRE_COLLISION
 
@@ -126,7 +128,7 @@ def add_gripper(spec: mujoco.MjSpec, flange: mujoco.MjsBody, prefix: str, fricti
     act.forcelimited = mujoco.mjtLimited.mjLIMITED_TRUE
     act.ctrlrange = [0, FINGER_STROKE]
     act.ctrllimited = mujoco.mjtLimited.mjLIMITED_TRUE
-    tcp = np.array([0.0, 0.0, _PALM_LENGTH + _PAD_CENTRE])
+    tcp = tool_tcp("gripper")
     flange.add_site(name=f"{prefix}/tcp", pos=tcp)
     return GripperParts((joints[0], joints[1]), act.name, pad_geom, tof_site, tcp)
 
@@ -149,7 +151,7 @@ def add_taping_gun(spec: mujoco.MjSpec, flange: mujoco.MjsBody, prefix: str) -> 
     gun = flange.add_body(name=f"{prefix}/gun", pos=[0, 0, 0])
     gun.add_geom(name=f"{prefix}/gun_housing", type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.025, 0.035, 0.05], pos=[0, 0, 0.05], mass=0.35,
                  contype=_GRIP, conaffinity=ENV_COLLISION, rgba=[0.15, 0.35, 0.6, 1])
-    mouth_z = 0.13
+    mouth_z = _GUN_MOUTH_Z
     for k, y in enumerate((-0.022, 0.022)):  # the two cheeks of the C around the mouth (no contact: wires slide in)
         gun.add_geom(name=f"{prefix}/gun_cheek{k}", type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.012, 0.004, 0.03], pos=[0, y, mouth_z - 0.005],
                      mass=0.03, contype=0, conaffinity=0, rgba=[0.15, 0.35, 0.6, 1])
@@ -159,6 +161,12 @@ def add_taping_gun(spec: mujoco.MjSpec, flange: mujoco.MjsBody, prefix: str) -> 
                    mass=0.02, contype=0, conaffinity=0, rgba=[0.9, 0.9, 0.9, 0.6])
     act = spec.add_actuator(name=f"{prefix}/rotor", target=f"{prefix}/rotor", trntype=mujoco.mjtTrn.mjTRN_JOINT)
     act.set_to_position(kp=2.0, kv=0.05)
-    tcp = np.array([0.0, 0.0, mouth_z])
+    tcp = tool_tcp("taping_gun")
     site = flange.add_site(name=f"{prefix}/tcp", pos=tcp)
     return GunParts(act.name, site.name, tcp)
+
+
+def tool_tcp(tool: str) -> np.ndarray:
+    """The tool centre point of ``tool`` (``gripper``: the pad centre; ``taping_gun``: its mouth) in the flange frame [m]."""
+    z = _PALM_LENGTH + _PAD_CENTRE if tool == "gripper" else _GUN_MOUTH_Z
+    return np.array([0.0, 0.0, z])

@@ -1,4 +1,5 @@
-"""Build the world a spec runs in, by backend name: ``dryrun``, ``sim`` (MuJoCo) or ``ros2``."""
+"""Build the world a spec runs in, by backend name: ``dryrun``, ``sim`` (MuJoCo) or ``ros2`` (a cell over ROS 2, simulated
+by ``tactree serve`` or real; the faults of a ``sim`` block go to a simulated one)."""
 
 from __future__ import annotations
 
@@ -55,10 +56,12 @@ def create_backend(name: BackendName | str, spec: Spec, seed: int | None = None,
             raise BackendError(f"backend `sim` needs MuJoCo: {exc}") from exc
         return SimBackend(spec.cell, _for(BackendName.sim, block, SimFaults), seed)
     try:
-        import rclpy  # noqa: F401
+        from tactree.ros2.backend import Ros2Backend
     except ImportError as exc:
-        raise BackendError("backend `ros2` needs ROS 2 Jazzy's `rclpy`, which is not installed here") from exc
-    raise BackendError("backend `ros2`: the ROS 2 mapping of the backend interface is not in this release yet")
+        from tactree.ros2 import missing_ros2
+
+        raise missing_ros2("backend `ros2`", exc) from exc
+    return Ros2Backend(spec.cell, seed, _for(BackendName.sim, block, SimFaults))  # type: ignore[arg-type]
 
 
 def _own_world_backend(kind: str, backend: BackendName, spec: Spec, seed: int | None) -> Backend:

@@ -30,7 +30,7 @@ from tactree.modelcheck import StrictModel, validate_located
 from tactree.source import Located, load_yaml
 from tactree.units import AngleDeg, Force, Length
 
-__all__ = ["PoseSpec", "ConnectorType", "Branch", "Holder", "Clip", "ArmMount", "WireModel", "CameraSpec", "SimSettings", "PhaseModelSet", "HandSetup",
+__all__ = ["PoseSpec", "ConnectorType", "Branch", "Holder", "Clip", "Ros2Names", "ArmMount", "WireModel", "CameraSpec", "SimSettings", "PhaseModelSet", "HandSetup",
            "CordSpec", "Cell", "load_cell", "DEFAULT_CELL", "HandKind", "SENSED", "GRIPPER_PAD_TAXELS", "VELOCITY_FORCE_FEATURES", "features_of"]
 
 DEFAULT_CELL = Path(tactree.task_specs.__file__).resolve().parent / "cells" / "harness_3branch.yaml"
@@ -128,12 +128,33 @@ class Board(StrictModel):
     height: Length = 0.0
 
 
+class Ros2Names(StrictModel):
+    """Where this arm's drivers are on ROS 2 (the ``ros2`` backend and ``tactree serve``): names relative to
+    ``namespace`` unless they start with ``/``. The defaults are ``ur_robot_driver``'s controllers and F/T broadcaster,
+    a ``gripper_controllers`` gripper, and tactree's own sensor and tool topics, so pointing a tree at a real cell is
+    a matter of this block."""
+
+    namespace: str | None = Field(None, description="the arm driver's namespace [default: the arm's name]")
+    joint_prefix: str | None = Field(None, description="prefix of the UR joint names (the driver's tf_prefix) [default: `ARM_`]")
+    trajectory_action: str = "scaled_joint_trajectory_controller/follow_joint_trajectory"
+    controller_state: str = "scaled_joint_trajectory_controller/controller_state"
+    joint_states: str = "joint_states"
+    wrench: str = "force_torque_sensor_broadcaster/wrench"
+    tcp_pose: str = Field("tcp_pose_broadcaster/pose", description="the TCP's pose in the world frame (set the robot's TCP to the "
+                          "tool's: the gripper's pad centre, the taping gun's mouth)")
+    gripper_action: str = "gripper_controller/gripper_cmd"
+    tactile: str = "tactile"
+    proximity: str = "tof"
+    tool_action: str = "taping_gun/cycle"
+
+
 class ArmMount(StrictModel):
     """One UR5e of the cell: where its base stands, its home joint angles and what it carries (§3.2)."""
 
     base: PoseSpec
     home: Annotated[list[AngleDeg], Field(min_length=6, max_length=6, description="home joint angles (bare deg)")]
     tool: Literal["gripper", "taping_gun"]
+    ros2: Ros2Names = Ros2Names()
 
 
 class WireModel(StrictModel):

@@ -12,7 +12,7 @@ from typing import TYPE_CHECKING
 if TYPE_CHECKING:
     from tactree.diagnostics import Diagnostic
 
-__all__ = ["TactreeError", "SpecError", "RegistryError", "BackendError", "MotionError", "PlanningError", "PerceptionError",
+__all__ = ["TactreeError", "SpecError", "RegistryError", "BackendError", "WorldLost", "MotionError", "PlanningError", "PerceptionError",
            "SkillFailure", "failure_reason"]
 
 
@@ -38,6 +38,11 @@ class RegistryError(TactreeError):
 
 class BackendError(TactreeError):
     """A backend cannot be created or cannot serve a request."""
+
+
+class WorldLost(BackendError):
+    """The world a run acts in stopped answering (a ROS 2 bridge or driver went away): the run ends as a FAILURE with
+    this reason, its actuators stopped."""
 
 
 class MotionError(TactreeError):

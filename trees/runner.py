@@ -23,7 +23,7 @@ from typing import Any, Literal, Protocol
 import py_trees
 
 from tactree.backend import Arm, Backend
-from tactree.errors import TactreeError
+from tactree.errors import TactreeError, WorldLost
 from tactree.trees import workers
 from tactree.trees.blame import Blame, blame, node_path
 from tactree.trees.model import LEAVES
@@ -33,8 +33,9 @@ __all__ = ["RunResult", "TickWatch", "StoppedBy", "run_tree"]
 Status = py_trees.common.Status
 Outcome = Literal["SUCCESS", "FAILURE"]
 GroupStatus = Literal["SUCCESS", "FAILURE", "NOT_RUN"]
-StoppedBy = Literal["tree", "time limit", "interrupt"]
-"""What ended a run: the tree itself (its root SUCCESS or FAILURE), the run-time limit, or Ctrl-C."""
+StoppedBy = Literal["tree", "time limit", "interrupt", "world lost"]
+"""What ended a run: the tree itself (its root SUCCESS or FAILURE), the run-time limit, Ctrl-C, or a world that
+stopped answering (:class:`~tactree.errors.WorldLost`)."""
 Behaviour = py_trees.behaviour.Behaviour
 PATH_SEPARATOR = " › "
 """How a node path is written in JSON (as :meth:`Blame.to_json` writes ``failure.path``)."""
@@ -309,6 +310,8 @@ def run_tree(
                     time.sleep(lag)
     except KeyboardInterrupt:
         stopped_by, forced_reason = "interrupt", "interrupted (Ctrl-C)"
+    except WorldLost as exc:
+        stopped_by, forced_reason = "world lost", str(exc)
     except BaseException:
         if watch is not None:
             watch.finish(None)  # close the log and the views on an internal error too

@@ -3,12 +3,15 @@
 <package format="3">
   <name>tactree_msgs</name>
   <version>0.1.0</version>
-  <description>Message types of tactree run logs that ROS 2 has no type for: taxel arrays with their contact indicator, HMM state posteriors, gains.</description>
+  <description>Message types of tactree run logs that ROS 2 has no type for: taxel arrays with their contact indicator, HMM state posteriors, gains; and the lock-step, reset and tool interfaces of a cell served by `tactree serve`.</description>
   <maintainer email="tactree@example.org">tactree developers</maintainer>
   <license>Apache-2.0</license>
   <buildtool_depend>ament_cmake</buildtool_depend>
   <buildtool_depend>rosidl_default_generators</buildtool_depend>
+  <depend>action_msgs</depend>
+  <depend>builtin_interfaces</depend>
   <depend>std_msgs</depend>
+  <depend>unique_identifier_msgs</depend>
   <exec_depend>rosidl_default_runtime</exec_depend>
   <member_of_group>rosidl_interface_packages</member_of_group>
   <export>

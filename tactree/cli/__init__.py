@@ -11,10 +11,10 @@ from __future__ import annotations
 import os
 import sys
 
-from tactree.cli import logs, runs, specs
+from tactree.cli import logs, ros, runs, specs
 from tactree.cli.common import EXIT_INTERNAL, app
 
-__all__ = ["app", "main", "logs", "runs", "specs"]
+__all__ = ["app", "main", "logs", "ros", "runs", "specs"]
 
 
 def main() -> None:

@@ -43,9 +43,9 @@ class _World:
 
 
 def _world(spec: Path, backend: BackendName, seed: int | None, faults: Path | None, video: Path | None, camera: VideoCamera,
-           viewer: bool, values: dict[str, str]) -> _World:
+           viewer: bool, values: dict[str, str], bag: Path | None = None) -> _World:
     """Load the spec (``values`` replacing its vars) and build its backend with the run options that act on the world
-    (faults, video, viewer)."""
+    (faults, video, viewer, a rosbag2 of a ROS 2 run)."""
     from tactree.api import load, load_faults
     from tactree.backend_factory import create_backend
 
@@ -53,6 +53,8 @@ def _world(spec: Path, backend: BackendName, seed: int | None, faults: Path | No
     block = load_faults(faults, loaded.cell) if faults is not None else None
     if (video is not None or viewer) and backend is not BackendName.sim:
         raise BackendError(f"--video and --viewer need the `sim` backend, not `{backend.value}`")
+    if bag is not None and backend is not BackendName.ros2:
+        raise BackendError(f"--bag records the ROS 2 messages of a run on backend `ros2`, not `{backend.value}` (its --log is MCAP already)")
     world = create_backend(backend, loaded, seed, block)
     try:
         if video is not None:
@@ -63,6 +65,8 @@ def _world(spec: Path, backend: BackendName, seed: int | None, faults: Path | No
             from tactree.sim.interactive import open_viewer
 
             open_viewer(world)  # type: ignore[arg-type]
+        if bag is not None:
+            world.record_bag(bag)  # type: ignore[attr-defined]
     except BaseException:
         world.close()
         raise
@@ -103,6 +107,7 @@ def run(
     video: Annotated[Path | None, typer.Option("--video", help="record the simulated run to this MP4 file (headless)")] = None,
     video_camera: Annotated[VideoCamera, typer.Option("--video-camera", help="overview (fixed) | follow (looks at the routing arm) | depth (the board camera)")] = VideoCamera.overview,
     viewer: Annotated[bool, typer.Option("--viewer", help="open MuJoCo's interactive viewer (needs a display)")] = False,
+    bag: Annotated[Path | None, typer.Option("--bag", help="with --backend ros2: also write the ROS 2 messages received to this new rosbag2 directory")] = None,
     var: VarOption = None,
 ) -> None:
     """Run a spec to its end; exit 0 on SUCCESS, 1 on FAILURE, 2 on an invalid spec."""
@@ -128,7 +133,7 @@ def run(
         if open_browser:
             open_page(server.url)
     values = overrides(var)
-    world = guarded(lambda: _world(spec, backend, seed, faults, video, video_camera, viewer, values))
+    world = guarded(lambda: _world(spec, backend, seed, faults, video, video_camera, viewer, values, bag))
     result = guarded(lambda: run_spec(world.spec, backend=world.backend, seed=seed, rate=rate, max_time=max_time, log=log_path,
                                       observers=observers, pace=pace if pace is not None else (1.0 if view or viewer else None),
                                       sensor_rate=sensor_rate))
@@ -147,6 +152,8 @@ def run(
         out.print(f"log: {log_path}", markup=False)
     if video is not None:
         out.print(f"video: {video}", markup=False)
+    if bag is not None:
+        out.print(f"bag: {bag}", markup=False)
     if server is not None:
         server.httpd.shutdown()
         serve(server, "the run is over")

@@ -60,9 +60,6 @@ class _Out:
         if values:
             self.f64s(*values)
 
-    def f32_seq(self, values: list[float]) -> None:
-        self.u32(len(values))
-        self.buf += struct.pack(f"<{len(values)}f", *values)
 
 
 def _xyz(v: dict[str, float]) -> tuple[float, float, float]:
@@ -111,7 +108,7 @@ def _tactile_array(m: dict[str, Any]) -> bytes:
     out.u32(m["rows"])
     out.u32(m["cols"])
     out.f64s(m["pitch"])
-    out.f32_seq(m["voltages"])
+    out.f64_seq(m["voltages"])
     out.f64s(m["indicator"])
     return bytes(out.buf)
 

@@ -57,7 +57,7 @@ _TOP: dict[str, tuple[str, tuple[str, ...]]] = {
     ),
     "tactree_msgs/TactileArray": (
         "# Taxel voltages of a sensorized finger, row-major, and the contact indicator of Eq. 3.1-3.2.\n"
-        "std_msgs/Header header\nuint32 rows\nuint32 cols\nfloat64 pitch\nfloat32[] voltages\nfloat64 indicator",
+        "std_msgs/Header header\nuint32 rows\nuint32 cols\nfloat64 pitch\nfloat64[] voltages\nfloat64 indicator",
         ("std_msgs/Header", "builtin_interfaces/Time"),
     ),
     "tactree_msgs/HmmPosterior": (

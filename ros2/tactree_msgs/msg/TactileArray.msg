@@ -3,5 +3,5 @@ std_msgs/Header header
 uint32 rows
 uint32 cols
 float64 pitch
-float32[] voltages
+float64[] voltages
 float64 indicator
