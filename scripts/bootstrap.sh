@@ -1,14 +1,16 @@
 #!/usr/bin/env bash
 # Prepare a fresh machine for tactree: system packages (apt, when root), a
 # virtual environment in .venv, and tactree installed into it in editable mode
-# with its development extras. Idempotent: a second call only checks.
-#   bootstrap.sh        what running tactree needs (graphviz draws trees; Mesa's EGL renders MuJoCo headless)
+# with its development and ROS 2 extras, and ros2/'s interface packages built into it
+# (scripts/ros2_interfaces.sh). Idempotent: a second call only checks.
+#   bootstrap.sh        what running tactree needs (graphviz draws trees; Mesa's EGL renders MuJoCo headless;
+#                       cmake and a C/C++ compiler build the ROS 2 interfaces)
 #   bootstrap.sh test   also what the tests need (chromium + chromedriver for the viewer's browser tests)
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$here"
 
-apt_packages=(graphviz libegl1 libegl-mesa0 libgl1-mesa-dri libgles2)
+apt_packages=(graphviz libegl1 libegl-mesa0 libgl1-mesa-dri libgles2 cmake make gcc g++)
 if [ "${1:-}" = test ]; then
   apt_packages+=(chromium chromium-driver)
 fi
@@ -42,6 +44,15 @@ fi
 stamp=.venv/.tactree-installed
 if [ ! -f "$stamp" ] || [ pyproject.toml -nt "$stamp" ]; then
   .venv/bin/python -m pip install -q --upgrade pip
-  .venv/bin/python -m pip install -q -e ".[dev]"
+  .venv/bin/python -m pip install -q -e ".[dev,ros2]"
   touch "$stamp"
 fi
+# The interfaces' Python extensions compile against this Python's headers (Debian's python3 ships them apart).
+if [ ! -f "$(.venv/bin/python -c "import sysconfig; print(sysconfig.get_paths()['include'])")/Python.h" ]; then
+  if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null; then
+    echo "tactree setup: apt-get install python3-dev" >&2
+    apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq python3-dev >/dev/null
+  fi
+fi
+bash scripts/ros2_interfaces.sh .venv

@@ -33,7 +33,7 @@ from rcl_interfaces.srv import GetParameters
 from rclpy.action import ActionClient
 from rclpy.context import Context
 from rclpy.executors import SingleThreadedExecutor
-from rclpy.serialization import serialize_message
+from rclpy.serialization import deserialize_message
 from rclpy.signals import SignalHandlerOptions
 from rclpy.task import Future
 from rosgraph_msgs.msg import Clock
@@ -64,7 +64,8 @@ __all__ = ["Ros2Backend", "GoalCommand", "ANSWER_TIMEOUT", "CONNECT_TIMEOUT", "C
 ANSWER_TIMEOUT = 1.0
 """Longest wait [s, wall] for any answer of a running cell: a goal's acceptance, a step, a sensor, a result."""
 CONNECT_TIMEOUT = 15.0
-"""Longest wait [s, wall] for a cell to appear on the ROS 2 graph when the run starts."""
+"""Longest wait [s, wall] for a cell to appear on the ROS 2 graph when the run starts (``TACTREE_ROS2_CONNECT_TIMEOUT``
+replaces it)."""
 RESET_TIMEOUT = 300.0
 """Longest wait [s, wall] for a simulated cell to rebuild itself (it lets its wires settle for 3 s of physics)."""
 CONTROLLER_PERIOD = 0.002
@@ -104,7 +105,9 @@ class Ros2Backend:
     name = "ros2"
 
     def __init__(self, cell: Cell, seed: int | None = None, faults: SimFaults | None = None, *,
-                 connect_timeout: float = CONNECT_TIMEOUT) -> None:
+                 connect_timeout: float | None = None) -> None:
+        if connect_timeout is None:
+            connect_timeout = float(os.environ.get("TACTREE_ROS2_CONNECT_TIMEOUT", CONNECT_TIMEOUT))
         self.cell = cell
         self.context = Context()
         rclpy.init(context=self.context, args=[], signal_handler_options=SignalHandlerOptions.NO)
@@ -126,7 +129,7 @@ class Ros2Backend:
         self._by_uuid: dict[bytes, _Goal] = {}
         self._latest: dict[str, Any] = {}
         self._counts: dict[str, int] = {}
-        self.node.create_subscription(Clock, rn.CLOCK, self._on_clock, 10)
+        self.node.create_subscription(Clock, rn.CLOCK, self._on_clock, 10, raw=True)
         self._stepper = self.node.create_client(StepWorld, rn.STEP_WORLD)
         try:
             self.lockstep = self._connect(connect_timeout)
@@ -204,12 +207,17 @@ class Ros2Backend:
         return future.result()
 
     def _subscribe(self, msg_type: Any, topic: str) -> None:
-        def keep(msg: Any) -> None:
+        """Keep the latest message of ``topic``; it arrives serialized, as DDS carried it, for the bag."""
+        name = f"{msg_type.__module__.split('.')[0]}/msg/{msg_type.__name__}"
+
+        def keep(raw: bytes) -> None:
+            msg = deserialize_message(raw, msg_type)
             self._latest[topic] = msg
             self._counts[topic] = self._counts.get(topic, 0) + 1
-            self._record(topic, msg, msg.header.stamp)
+            if self._bag is not None:
+                self._bag.write(topic, name, _ns(msg.header.stamp), raw)
 
-        self.node.create_subscription(msg_type, topic, keep, 10)
+        self.node.create_subscription(msg_type, topic, keep, 10, raw=True)
 
     def record_bag(self, path: Path) -> None:
         """Write every message received from now on into the rosbag2 directory ``path`` (:mod:`tactree.ros2.bag`)."""
@@ -217,11 +225,6 @@ class Ros2Backend:
 
         self._bag = BagWriter(path)
 
-    def _record(self, topic: str, msg: Any, stamp: Any) -> None:
-        if self._bag is not None:
-            kind = type(msg)
-            self._bag.write(topic, f"{kind.__module__.split('.')[0]}/msg/{kind.__name__}", stamp.sec * 1_000_000_000 + stamp.nanosec,
-                            serialize_message(msg))
 
     def latest(self, topic: str) -> Any:
         msg = self._latest.get(topic)
@@ -232,9 +235,11 @@ class Ros2Backend:
     def _sensor_topics(self) -> list[str]:
         return [t for d in (*self.arms.values(), *self.grippers.values()) for t in d.topics]
 
-    def _on_clock(self, msg: Clock) -> None:
+    def _on_clock(self, raw: bytes) -> None:
+        msg = deserialize_message(raw, Clock)
         self._clock_seen = time.monotonic()
-        self._record(rn.CLOCK, msg, msg.clock)
+        if self._bag is not None:
+            self._bag.write(rn.CLOCK, "rosgraph_msgs/msg/Clock", _ns(msg.clock), raw)
         if not self.lockstep:  # in lock-step the time is the step's answer
             self._now = seconds(msg.clock)
 
@@ -614,4 +619,5 @@ class Ros2Camera:
         return cloud_points(self._backend.latest(self._topic))
 
 
-
+def _ns(stamp: Any) -> int:
+    return int(stamp.sec) * 1_000_000_000 + int(stamp.nanosec)

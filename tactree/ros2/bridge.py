@@ -57,10 +57,7 @@ from tactree.sim.backend import SimBackend
 from tactree.sim.fault_sample import FaultSample
 from tactree.sim.finger_sensors import TOF_RANGE
 
-__all__ = ["CellBridge", "serve", "READY"]
-
-READY = "tactree serve: ready"
-"""The line the bridge prints (and flushes) once every topic, service and action is up."""
+__all__ = ["CellBridge", "serve"]
 
 
 @dataclass
@@ -292,10 +289,10 @@ def fault_draw_json(sample: FaultSample) -> dict[str, Any]:
 
 
 def serve(cell: Cell, faults: SimFaults | None, seed: int) -> None:
-    """Run the bridge until interrupted, printing :data:`READY` once it serves."""
+    """Run the bridge until interrupted, printing :data:`~tactree.ros2.names.READY` once it serves."""
     bridge = CellBridge(cell, faults, seed)
     bridge.publish(bridge.sim.clock.now())
-    print(f"{READY}: cell `{cell.name}`, seed {seed}, {len(bridge.names)} arm(s)", flush=True)
+    print(f"{rn.READY}: cell `{cell.name}`, seed {seed}, {len(bridge.names)} arm(s)", flush=True)
     try:
         bridge.spin()
     finally:

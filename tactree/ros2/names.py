@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 from tactree.cell import ArmMount, Cell
 
-__all__ = ["ArmNames", "arm_names", "UR_JOINTS", "CLOCK", "STEP_WORLD", "RESET_WORLD", "FAULT_DRAW", "BRIDGE_NODE",
+__all__ = ["ArmNames", "arm_names", "UR_JOINTS", "CLOCK", "STEP_WORLD", "RESET_WORLD", "FAULT_DRAW", "BRIDGE_NODE", "READY",
            "camera_capture", "camera_points", "GRIPPER_JOINT", "all_arm_names"]
 
 UR_JOINTS = ("shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint", "wrist_1_joint", "wrist_2_joint", "wrist_3_joint")
@@ -21,6 +21,8 @@ RESET_WORLD = "/tactree/reset_world"
 """``tactree_msgs/srv/ResetWorld``: rebuild the simulated cell with a seed and faults."""
 FAULT_DRAW = "/tactree/fault_draw"
 """``std_srvs/srv/Trigger``: the simulated cell's current fault draw, as JSON in the answer's message."""
+READY = "tactree serve: ready"
+"""The line ``tactree serve`` prints (and flushes) once every topic, service and action is up."""
 BRIDGE_NODE = "tactree_cell"
 """The node name of ``tactree serve``; its parameters say which cell it serves and its physics time step."""
 

@@ -1,0 +1,102 @@
+"""The ros2 backend against ``tactree serve`` over DDS: a shipped spec runs to the verdict it reaches in process,
+halting cancels a running goal and leaves the arm holding, and ``--bag`` writes a rosbag2 both rosbags and mcap read."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from tactree.api import load, run
+from tactree.backend import CommandStatus
+from tests.conftest import TASK_SPECS
+from tests.tactree.ros2.conftest import TACTREE, BridgeProcess, ros_env
+
+PLACE = TASK_SPECS / "place_lu11.yaml"
+TICK_TOLERANCE = 5
+"""Largest difference in ticks between the same run in process and over ROS 2 (docs/benchmarks.md, ROS 2: the
+trajectory is sampled at exact multiples of the time step over ROS 2 and at the accumulated physics time in process;
+the 1e-12 rad difference, amplified by contact, moves the end of a run by a tick or two)."""
+
+
+def test_a_shipped_spec_reaches_the_same_verdict_over_ros2_as_in_process(bridge: BridgeProcess) -> None:
+    local = run(PLACE, backend="sim", seed=0)
+    remote = run(PLACE, backend="ros2", seed=0)
+    assert remote.status == local.status == "SUCCESS"
+    assert abs(remote.ticks - local.ticks) <= TICK_TOLERANCE
+    assert list(remote.outcomes) == list(local.outcomes)
+    assert remote.outcomes["Place LU11 connector"].startswith("LU11 locked")
+    assert remote.commands_left_after_halt == 0
+
+
+def test_halting_cancels_the_running_goal_and_the_arm_holds(bridge: BridgeProcess) -> None:
+    from tactree.ros2.backend import Ros2Backend
+
+    spec = load(PLACE)
+    backend = Ros2Backend(spec.cell, seed=0)
+    try:
+        arm = backend.arms["left"]
+        start = arm.setpoint()
+        cmd = arm.move_linear((0.0, 0.0, 1.0), 0.05, 0.05)
+        for _ in range(10):
+            backend.step(0.02)
+        assert cmd.status is CommandStatus.RUNNING
+        moving = arm.setpoint()
+        assert np.abs(moving - start).max() > 1e-3  # the trajectory is being played
+        cmd.cancel()
+        backend.step(0.02)
+        held = arm.setpoint()
+        for _ in range(10):
+            backend.step(0.02)
+        assert np.array_equal(arm.setpoint(), held)  # the cancelled trajectory no longer plays
+        assert cmd.status is CommandStatus.CANCELLED
+        record = [g for g in backend._by_uuid.values() if g.command is cmd]
+        assert not record  # its result came: the cell ended the goal
+    finally:
+        backend.close()
+    assert backend.active_commands() == []
+
+
+def test_a_ros2_run_writes_a_rosbag2_that_rosbags_and_mcap_read(bridge: BridgeProcess, tmp_path: Path) -> None:
+    bag, result = tmp_path / "bag", tmp_path / "result.json"
+    proc = subprocess.run([TACTREE, "run", str(PLACE), "--backend", "ros2", "--seed", "0", "--no-log", "--no-progress",
+                           "--max-time", "2", "--bag", str(bag), "--json", str(result)],
+                          env=ros_env(bridge.domain), capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 1, proc.stdout + proc.stderr  # stopped by the time limit
+    assert json.loads(result.read_text())["stopped_by"] == "time limit"
+    from rosbags.rosbag2 import Reader
+    from rosbags.typesys import Stores, get_typestore
+
+    store = get_typestore(Stores.ROS2_JAZZY)
+    with Reader(bag) as reader:
+        counts = {c.topic: c.msgcount for c in reader.connections}
+        joints = [c for c in reader.connections if c.topic == "/left/joint_states"]
+        _, stamp, raw = next(reader.messages(connections=joints))
+        state = store.deserialize_cdr(raw, "sensor_msgs/msg/JointState")
+    assert counts["/clock"] >= 100 and counts["/left/joint_states"] == counts["/clock"]
+    assert counts["/left/tactile"] == counts["/clock"]
+    assert list(state.name)[:1] == ["left_shoulder_pan_joint"] and len(state.position) == 7
+    metadata = (bag / "metadata.yaml").read_text()
+    installed = json.loads((Path(sys.prefix) / "share/tactree_msgs/msg/TactileArray.json").read_text())["type_hashes"][0]["hash_string"]
+    assert installed in metadata  # the connection carries the type hash of the interface built here
+
+    from mcap.reader import make_reader
+    from mcap_ros2.decoder import DecoderFactory
+
+    with open(next(bag.glob("*.mcap")), "rb") as stream:
+        decoded = [(c.topic, m) for _, c, _, m in make_reader(stream, decoder_factories=[DecoderFactory()]).iter_decoded_messages(topics=["/left/tactile"])]
+    assert len(decoded) == counts["/left/tactile"]
+    assert decoded[0][1].rows == 6 and decoded[0][1].cols == 2 and len(decoded[0][1].voltages) == 12
+
+
+@pytest.mark.parametrize("extra", [["--bag", "x"]])
+def test_bag_is_for_ros2_runs_only(extra: list[str], tmp_path: Path) -> None:
+    proc = subprocess.run([TACTREE, "run", str(PLACE), "--backend", "sim", "--no-log", *extra], capture_output=True, text=True,
+                          timeout=120, cwd=tmp_path)
+    assert proc.returncode == 2
+    assert "--bag records the ROS 2 messages of a run on backend `ros2`" in proc.stderr
+    assert "Traceback" not in proc.stderr
