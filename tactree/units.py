@@ -15,9 +15,10 @@ import math
 import re
 from typing import Annotated, Any
 
-from pydantic import BeforeValidator, Field
+from pydantic import BaseModel, BeforeValidator, Field
 
 __all__ = [
+    "si_values",
     "UNITS",
     "parse_quantity",
     "quantity",
@@ -92,3 +93,19 @@ LengthMM = quantity("length", bare="mm")
 Velocity = quantity("velocity")
 AngleDeg = quantity("angle", bare="deg")
 ComplianceMM = quantity("compliance", bare="mm/N")
+
+
+def si_values(model: BaseModel) -> dict[str, Any]:
+    """``model``'s field values as plain data that validates back to the same model: each quantity written with its SI
+    unit (``"0.002m"``, never a bare number, which a field may read in another unit), nested models likewise."""
+    out: dict[str, Any] = {}
+    for name, info in type(model).model_fields.items():
+        value = getattr(model, name)
+        extra = info.json_schema_extra if isinstance(info.json_schema_extra, dict) else {}
+        if isinstance(value, BaseModel):
+            out[name] = si_values(value)
+        elif "unit" in extra and isinstance(value, float):
+            out[name] = f"{value!r}{extra['unit']}"
+        else:
+            out[name] = model.model_dump(mode="json", include={name})[name]
+    return out

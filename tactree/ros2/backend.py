@@ -15,6 +15,7 @@ tick waits for it to advance. Every wait has a timeout; a cell that stops answer
 
 from __future__ import annotations
 
+import json
 import math
 import os
 import time
@@ -50,6 +51,7 @@ from tactree.errors import BackendError, MotionError, WorldLost
 from tactree.faults import SimFaults
 from tactree.geometry import Pose, Wrench
 from tactree.ros2 import names as rn
+from tactree.units import si_values
 from tactree.ros2.messages import cloud_points, pose_of, range_value, seconds, to_duration
 from tactree.sim.arm import plan_motion, settle_verdict
 from tactree.sim.end_effectors import tool_tcp
@@ -61,7 +63,7 @@ if TYPE_CHECKING:
 
 __all__ = ["Ros2Backend", "GoalCommand", "ANSWER_TIMEOUT", "CONNECT_TIMEOUT", "CONTROLLER_PERIOD"]
 
-ANSWER_TIMEOUT = 1.0
+ANSWER_TIMEOUT = 0.5
 """Longest wait [s, wall] for any answer of a running cell: a goal's acceptance, a step, a sensor, a result."""
 CONNECT_TIMEOUT = 15.0
 """Longest wait [s, wall] for a cell to appear on the ROS 2 graph when the run starts (``TACTREE_ROS2_CONNECT_TIMEOUT``
@@ -186,7 +188,7 @@ class Ros2Backend:
     def _reset(self, seed: int, faults: SimFaults | None) -> None:
         client = self.node.create_client(ResetWorld, rn.RESET_WORLD)
         client.wait_for_service(timeout_sec=CONNECT_TIMEOUT)
-        request = ResetWorld.Request(seed=seed, faults=faults.model_dump_json() if faults is not None else "")
+        request = ResetWorld.Request(seed=seed, faults=json.dumps(si_values(faults)) if faults is not None else "")
         answer = self._call(client, request, RESET_TIMEOUT, "the cell's reset")
         if not answer.success:
             raise BackendError(f"the cell could not be reset: {answer.message}")

@@ -79,6 +79,7 @@ class CellBridge:
         if not self.context.ok():
             rclpy.init(context=self.context)
         self.node = rclpy.create_node(rn.BRIDGE_NODE, context=self.context)
+        self._faults = faults
         self.sim = SimBackend(cell, faults, seed)
         self.names = rn.all_arm_names(cell)
         self._goals: dict[bytes, _Goal] = {}
@@ -190,9 +191,10 @@ class CellBridge:
         return response
 
     def _reset(self, request: Any, response: Any) -> Any:
-        """Rebuild the cell with ``seed`` and ``faults`` (JSON of the sim faults; empty: the cell's own)."""
+        """Rebuild the cell with ``seed`` and ``faults`` (the sim faults as JSON, quantities with their units,
+        :func:`~tactree.units.si_values`; empty: the ones it was started with)."""
         try:
-            faults = SimFaults.model_validate_json(request.faults) if request.faults else None
+            faults = SimFaults.model_validate(json.loads(request.faults)) if request.faults else self._faults
         except ValueError as exc:
             response.success, response.message = False, f"invalid faults: {exc}"
             return response

@@ -18,6 +18,7 @@ from tactree.units import (
     LengthMM,
     Velocity,
     parse_quantity,
+    si_values,
 )
 
 CASES = [
@@ -164,3 +165,12 @@ def test_huge_integer_is_a_value_error_not_an_overflow() -> None:
 def test_rejection_surfaces_as_a_pydantic_validation_error() -> None:
     with pytest.raises(ValidationError, match="unknown duration unit `kg`"):
         TypeAdapter(Duration).validate_python("5kg")
+
+
+def test_si_values_validate_back_to_the_same_model_where_a_plain_dump_does_not() -> None:
+    from tactree.faults import SimFaults
+
+    faults = SimFaults.model_validate({"branch_pose": {"position": "2mm", "yaw": "2deg"}, "proximity_noise": 1.0, "ft_bias": 0.5,
+                                       "dead_taxels": 2, "shift": {"clip2": [1.0, 0.0, 3.0]}})
+    assert SimFaults.model_validate(si_values(faults)) == faults
+    assert SimFaults.model_validate(faults.model_dump()) != faults  # bare numbers read back in mm and degrees

@@ -100,3 +100,28 @@ def test_bag_is_for_ros2_runs_only(extra: list[str], tmp_path: Path) -> None:
     assert proc.returncode == 2
     assert "--bag records the ROS 2 messages of a run on backend `ros2`" in proc.stderr
     assert "Traceback" not in proc.stderr
+
+
+def test_the_served_cell_draws_the_faults_and_seed_the_run_asks_for(bridge: BridgeProcess) -> None:
+    from std_srvs.srv import Trigger
+
+    from tactree.api import load_faults
+    from tactree.ros2.backend import Ros2Backend
+    from tactree.ros2.bridge import fault_draw_json
+    from tactree.sim.backend import SimBackend
+
+    spec = load(PLACE)
+    faults = load_faults(TASK_SPECS / "faults/thesis_cell.yaml", spec.cell).faults
+    backend = Ros2Backend(spec.cell, seed=3, faults=faults)  # type: ignore[arg-type]
+    try:
+        client = backend.node.create_client(Trigger, "/tactree/fault_draw")
+        assert client.wait_for_service(timeout_sec=10)
+        served = json.loads(backend._call(client, Trigger.Request(), 10, "the fault draw").message)
+    finally:
+        backend.close()
+    local = SimBackend(spec.cell, faults, 3)  # type: ignore[arg-type]
+    try:
+        assert served == fault_draw_json(local.sample)
+        assert served != fault_draw_json(SimBackend(spec.cell, faults, 4).sample)  # type: ignore[arg-type]
+    finally:
+        local.close()

@@ -1,9 +1,10 @@
-"""A cell that goes away: the bridge SIGKILLed mid-run fails the tree with the reason about a second later, exit 1,
+"""A cell that goes away: the bridge SIGKILLed mid-run fails the tree with the reason within a second, exit 1,
 the run log closed and readable; no cell at all is a clear error, exit 2."""
 
 from __future__ import annotations
 
 import json
+import re
 import signal
 import subprocess
 import time
@@ -14,9 +15,10 @@ from tests.conftest import TASK_SPECS
 from tests.tactree.ros2.conftest import TACTREE, fresh_domain, ros_env, serve
 
 HARNESS = TASK_SPECS / "harness_3branch.yaml"
-DETECTION_LIMIT = 2.5
-"""Wall time [s] from the kill to the run's exit the test allows: the 1 s answer timeout, the halt and the log's
-closing, on a shared 2-core machine (bench/ros2_parity.py measures it)."""
+LOST = re.compile(r"no (/clock|answer from /\S+) for 0\.5 s")
+DETECTION_LIMIT = 1.5
+"""Wall time [s] from the kill to the run's exit the test allows: the 0.5 s answer timeout, the halt, the log's
+closing and the process's exit, with room for a shared 2-core machine (bench/ros2_parity.py measures it)."""
 
 
 def _wait_until_ticking(proc: subprocess.Popen[str], log: Path, timeout: float = 120.0) -> None:
@@ -47,7 +49,7 @@ def test_a_killed_bridge_fails_the_run_with_the_reason_and_a_readable_log(tmp_pa
         if run.poll() is None:
             run.kill()
     assert run.returncode == 1, out
-    assert "no /clock for 1 s" in out
+    assert LOST.search(out), out  # the step's answer, or a goal's acceptance the tick was waiting for
     assert took < DETECTION_LIMIT, f"the run took {took:.2f} s to end after the kill"
     data = json.loads(result.read_text())
     assert data["status"] == "FAILURE" and data["stopped_by"] == "world lost"
