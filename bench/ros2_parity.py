@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import re
 import signal
@@ -114,8 +115,9 @@ def paced(spec: Path) -> dict[str, Any]:
     return out
 
 
-def kills(trials: int) -> list[float]:
-    """Kill the bridge once the run ticks; the wall time until the run exits with the reason."""
+def kills(trials: int) -> list[dict[str, float]]:
+    """Kill the bridge once the run ticks: the wall time until the run prints its FAILURE (the verdict, with the log
+    closed) and until it exits."""
     out = []
     exe = str(Path(sys.executable).with_name("tactree"))
     for k in range(trials):
@@ -130,12 +132,17 @@ def kills(trials: int) -> list[float]:
             time.sleep(1.0 + k)
             bridge.process.send_signal(signal.SIGKILL)
             t0 = time.monotonic()
-            text, _ = proc.communicate(timeout=60)
+            verdict, text = math.nan, ""
+            for line in proc.stdout:  # type: ignore[union-attr]
+                text += line
+                if line.startswith("FAILURE") and math.isnan(verdict):
+                    verdict = time.monotonic() - t0
+            proc.wait(timeout=60)
             took = time.monotonic() - t0
         bridge.stop()
         ok = proc.returncode == 1 and re.search(r"no (/clock|answer from /\S+) for 0\.5 s", text) is not None
-        out.append(took)
-        print(f"kill {k}: run exited {proc.returncode} after {took:.2f} s, reason given: {ok}", flush=True)
+        out.append({"verdict_s": verdict, "exit_s": took})
+        print(f"kill {k}: FAILURE printed after {verdict:.2f} s, exit {proc.returncode} after {took:.2f} s, reason given: {ok}", flush=True)
     return out
 
 
@@ -156,7 +163,7 @@ def main() -> None:
                                   "paced": paced(REPO / "task_specs/place_lu11.yaml")}
     finally:
         bridge.stop()
-    report["kills_s"] = kills(args.kills)
+    report["kills"] = kills(args.kills)
     if args.json:
         args.json.write_text(json.dumps(report, indent=2) + "\n")
 

@@ -139,15 +139,23 @@ class _ConstantSpeedLine:
 
 
 class JointPath:
-    """A joint trajectory as a controller plays it: setpoints linearly interpolated between timed points."""
+    """A joint trajectory as a controller plays it: setpoints linearly interpolated between timed points.
 
-    def __init__(self, times: np.ndarray, q: np.ndarray) -> None:
+    Points spaced one physics ``step`` apart (within 1 µs: their times travel in whole nanoseconds) are played one per
+    step, exactly as they were computed.
+    """
+
+    def __init__(self, times: np.ndarray, q: np.ndarray, step: float | None = None) -> None:
         self.times = np.asarray(times, dtype=float)
         self.q = np.asarray(q, dtype=float)
         self.duration = float(self.times[-1])
+        uniform = step is not None and bool(np.all(np.abs(self.times - step * np.arange(len(self.times))) < 1e-6))
+        self._step = step if uniform else None
 
     def at(self, t: float) -> np.ndarray:
         """Joint setpoints [rad] ``t`` [s] after the start."""
+        if self._step is not None:
+            return self.q[min(int(round(t / self._step)), len(self.q) - 1)].copy()
         i = int(np.clip(np.searchsorted(self.times, t, side="right"), 1, len(self.times) - 1)) if len(self.times) > 1 else 0
         if i == 0:
             return self.q[0].copy()
@@ -265,7 +273,7 @@ class SimArm:
         last point's time has passed (the FollowJointTrajectory action of ``tactree serve``)."""
         cmd = self._begin("follow_joint_trajectory", q[-1])
         if not cmd.done:
-            self._motion = _Motion(cmd, JointPath(times, q), float(self.data.time), True, np.zeros(3))
+            self._motion = _Motion(cmd, JointPath(times, q, float(self.model.opt.timestep)), float(self.data.time), True, np.zeros(3))
         return cmd
 
     @property

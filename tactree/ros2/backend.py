@@ -121,6 +121,8 @@ class Ros2Backend:
         self.ticks = 0
         """Ticks (calls of :meth:`step`) so far."""
         self._now = 0.0
+        self.physics_time = math.nan
+        """The simulated cell's physics time [s] after the last step (lock-step only)."""
         self._clock_seen = math.nan
         self.lockstep = False
         """Whether the cell is simulated and steps only when asked (``tactree serve``)."""
@@ -195,7 +197,9 @@ class Ros2Backend:
 
     # -- waiting -------------------------------------------------------------------
     def _until(self, done: Callable[[], bool], timeout: float, what: str) -> None:
-        """Spin until ``done()``; after ``timeout`` [s, wall] the world is lost, for ``what``."""
+        """Spin until ``done()``; after ``timeout`` [s, wall] the world is lost, for ``what`` (at once if it already is)."""
+        if self.failure is not None:
+            raise WorldLost(self.failure)
         end = time.monotonic() + timeout
         while not done():
             left = end - time.monotonic()
@@ -285,7 +289,7 @@ class Ros2Backend:
         for future in self._cancels:
             self._until(future.done, ANSWER_TIMEOUT, "no answer to a cancel")
         self._cancels.clear()
-        self._goals = [g for g in self._goals if g.handle is not None and g.handle.accepted and not (g.result and g.result.done())]
+        self._goals = [g for g in self._goals if g.handle.accepted]
 
     def _settle(self, record: _Goal) -> None:
         if record.result is None:
@@ -294,6 +298,7 @@ class Ros2Backend:
         answer = record.result.result()
         record.on_result(answer.result, answer.status)
         self._by_uuid.pop(bytes(record.handle.goal_id.uuid), None)
+        self._goals.remove(record)
 
     # -- the Backend protocol ---------------------------------------------------------
     def now(self) -> float:
@@ -324,7 +329,7 @@ class Ros2Backend:
         self._until(future.done, ANSWER_TIMEOUT, f"no {rn.CLOCK}")
         answer = future.result()
         stamp = answer.time
-        self._now = seconds(stamp)
+        self._now, self.physics_time = answer.run_time, answer.physics_time
         self._until(lambda: all(self._stamped(t, stamp) for t in self._sensor_topics()), ANSWER_TIMEOUT,
                     "no sensor data at the new time")
         for uuid in answer.ended_goals:
@@ -462,8 +467,20 @@ class Ros2Arm:
             return cmd
         points = max(1, math.ceil(timing.duration / h - 1e-9)) + 1
         times = np.arange(points) * h
-        q = np.array([timing.at(float(t)) for t in times])
+        q = np.array([timing.at(t) for t in self._instants(points)])
         return self._send(cmd, times, q, base=base, guarded=guarded, target=p_goal)
+
+    def _instants(self, points: int) -> list[float]:
+        """The times since now at which the next ``points`` physics steps will play: the simulation's clock adds its
+        step to itself, so these are the instants the in-process arm evaluates its motion at, to the last bit."""
+        t0 = self._backend.physics_time
+        if not self._backend.lockstep or math.isnan(t0):
+            return [k * self._backend.timestep for k in range(points)]
+        out, t = [], t0
+        for _ in range(points):
+            out.append(t - t0)
+            t += self._backend.timestep
+        return out
 
     def _send(self, cmd: GoalCommand, times: np.ndarray, q: np.ndarray, base: np.ndarray, guarded: bool, target: np.ndarray) -> GoalCommand:
         motion = _ArmMotion(cmd, base, self._backend.ticks, guarded, target)
@@ -613,12 +630,17 @@ class Ros2Camera:
         backend._subscribe(PointCloud2, self._topic)
 
     def point_cloud(self) -> np.ndarray:
-        before = self._backend._counts.get(self._topic, 0)
-        answer = self._backend._call(self._client, Trigger.Request(), ANSWER_TIMEOUT * 5, f"{self.name} camera's capture")
+        """A fresh capture; once the cell is lost, the last cloud it sent (or none)."""
+        backend = self._backend
+        if backend.failure is not None:
+            last = backend._latest.get(self._topic)
+            return cloud_points(last) if last is not None else np.zeros((0, 3))
+        before = backend._counts.get(self._topic, 0)
+        answer = backend._call(self._client, Trigger.Request(), ANSWER_TIMEOUT, f"{self.name} camera's capture")
         if not answer.success:
             raise BackendError(f"{self.name} camera: {answer.message}")
-        self._backend._until(lambda: self._backend._counts.get(self._topic, 0) > before, ANSWER_TIMEOUT * 5, f"no cloud on {self._topic}")
-        return cloud_points(self._backend.latest(self._topic))
+        backend._until(lambda: backend._counts.get(self._topic, 0) > before, ANSWER_TIMEOUT, f"no cloud on {self._topic}")
+        return cloud_points(backend.latest(self._topic))
 
 
 def _ns(stamp: Any) -> int:

@@ -80,7 +80,7 @@ class CellBridge:
             rclpy.init(context=self.context)
         self.node = rclpy.create_node(rn.BRIDGE_NODE, context=self.context)
         self._faults = faults
-        self.sim = SimBackend(cell, faults, seed)
+        self.sim = self._build(faults, seed)
         self.names = rn.all_arm_names(cell)
         self._goals: dict[bytes, _Goal] = {}
         node = self.node
@@ -111,6 +111,14 @@ class CellBridge:
         node.create_service(Trigger, rn.FAULT_DRAW, self._fault_draw)
         self.executor = SingleThreadedExecutor(context=self.context)
         self.executor.add_node(node)
+
+    def _build(self, faults: SimFaults | None, seed: int) -> SimBackend:
+        """The cell, with its cameras' renderers made (the first capture makes its GL context, which takes a while), so
+        that a capture answers within the client's answer timeout."""
+        sim = SimBackend(self.cell, faults, seed)
+        for camera in sim.cameras.values():
+            camera.point_cloud()
+        return sim
 
     # -- actions ---------------------------------------------------------------------
     def _serve(self, action: Any, name: str, start: Callable[[Any], Command | str], cancel: Callable[[ServerGoalHandle], None]) -> None:
@@ -186,6 +194,7 @@ class CellBridge:
             goal.ended.set_result(True)
         self.publish(t)
         response.time = to_time(t)
+        response.run_time, response.physics_time = float(t), float(self.sim.data.time)
         response.ended_goals = [UUID(uuid=list(g.uuid)) for g in ended]
         response.failure = self.sim.failure or ""
         return response
@@ -203,7 +212,7 @@ class CellBridge:
             if not goal.ended.done():
                 goal.ended.set_result(True)
         self.sim.close()
-        self.sim = SimBackend(self.cell, faults, int(request.seed))
+        self.sim = self._build(faults, int(request.seed))
         response.success, response.message = True, f"cell `{self.cell.name}` rebuilt with seed {request.seed}"
         return response
 

@@ -17,18 +17,14 @@ from tests.conftest import TASK_SPECS
 from tests.tactree.ros2.conftest import TACTREE, BridgeProcess, ros_env
 
 PLACE = TASK_SPECS / "place_lu11.yaml"
-TICK_TOLERANCE = 5
-"""Largest difference in ticks between the same run in process and over ROS 2 (docs/benchmarks.md, ROS 2: the
-trajectory is sampled at exact multiples of the time step over ROS 2 and at the accumulated physics time in process;
-the 1e-12 rad difference, amplified by contact, moves the end of a run by a tick or two)."""
-
-
 def test_a_shipped_spec_reaches_the_same_verdict_over_ros2_as_in_process(bridge: BridgeProcess) -> None:
     local = run(PLACE, backend="sim", seed=0)
     remote = run(PLACE, backend="ros2", seed=0)
     assert remote.status == local.status == "SUCCESS"
-    assert abs(remote.ticks - local.ticks) <= TICK_TOLERANCE
-    assert list(remote.outcomes) == list(local.outcomes)
+    # Lock-step and trajectories timed on the simulation's own instants make it the same run, to the tick and to the
+    # figures the skill reports (docs/benchmarks.md, ROS 2).
+    assert remote.ticks == local.ticks
+    assert remote.outcomes == local.outcomes
     assert remote.outcomes["Place LU11 connector"].startswith("LU11 locked")
     assert remote.commands_left_after_halt == 0
 
