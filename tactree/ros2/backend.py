@@ -51,12 +51,12 @@ from tactree.errors import BackendError, MotionError, WorldLost
 from tactree.faults import SimFaults
 from tactree.geometry import Pose, Wrench
 from tactree.ros2 import names as rn
-from tactree.units import si_values
 from tactree.ros2.messages import cloud_points, pose_of, range_value, seconds, to_duration
 from tactree.sim.arm import plan_motion, settle_verdict
 from tactree.sim.end_effectors import tool_tcp
 from tactree.sim.ik import ArmIK
 from tactree.sim.spatial import TOOL_DOWN, quat_from_rpy, rpy_matrix
+from tactree.units import si_values
 
 if TYPE_CHECKING:
     from tactree.ros2.bag import BagWriter
