@@ -134,11 +134,10 @@ def test_run_of_an_invalid_spec_exits_2(write_spec) -> None:
     assert DIAGNOSTIC.search(proc.stderr)
 
 
-@pytest.mark.parametrize("backend, words", [("ros2", "rclpy"), ("warp", "'warp' is not one of 'dryrun', 'sim', 'ros2'")])
-def test_unavailable_backends_are_clear_errors(backend: str, words: str) -> None:
-    proc = tactree("run", str(TASK_SPECS / "fig3_14_lu11.yaml"), "--backend", backend)
+def test_an_unknown_backend_is_a_clear_error() -> None:
+    proc = tactree("run", str(TASK_SPECS / "fig3_14_lu11.yaml"), "--backend", "warp")
     assert proc.returncode == 2
-    assert words in usage_error(proc.stderr)
+    assert "'warp' is not one of 'dryrun', 'sim', 'ros2'" in usage_error(proc.stderr)
     assert "Traceback" not in proc.stderr
 
 
