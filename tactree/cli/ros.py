@@ -11,7 +11,7 @@ from tactree.cli.common import app, guarded
 from tactree.cli.runs import FaultsOption
 from tactree.errors import BackendError
 
-__all__ = ["serve_cell"]
+__all__ = ["serve_cell", "REALTIME_STEP"]
 
 
 @app.command("serve")
@@ -19,13 +19,18 @@ def serve_cell(
     cell: Annotated[Path, typer.Argument(help="cell file (e.g. task_specs/cells/harness_3branch.yaml)")],
     faults: FaultsOption = None,
     seed: Annotated[int, typer.Option("--seed", help="seed of the fault draw (a run's ResetWorld replaces it)")] = 0,
+    realtime: Annotated[bool, typer.Option("--realtime", help="run on a wall-clock timer with no lock-step, as a real cell does")] = False,
 ) -> None:
     """Serve a simulated cell over ROS 2 (Jazzy) until Ctrl-C: its sensors, /clock, FollowJointTrajectory and
     GripperCommand actions per arm, and the lock-step, reset and fault-draw services."""
-    guarded(lambda: _serve(cell, faults, seed))
+    guarded(lambda: _serve(cell, faults, seed, REALTIME_STEP if realtime else None))
 
 
-def _serve(path: Path, faults: Path | None, seed: int) -> None:
+REALTIME_STEP = 0.004
+"""How much physics a ``--realtime`` cell steps at each tick of its wall-clock timer [s] (the harness cell's time step)."""
+
+
+def _serve(path: Path, faults: Path | None, seed: int, realtime: float | None) -> None:
     from tactree.api import load_faults
     from tactree.cell import load_cell
     from tactree.diagnostics import Diagnostics
@@ -46,4 +51,4 @@ def _serve(path: Path, faults: Path | None, seed: int) -> None:
         from tactree.ros2 import missing_ros2
 
         raise missing_ros2("`tactree serve`", exc) from exc
-    serve(cell, block.faults if block is not None else None, seed)  # type: ignore[arg-type]
+    serve(cell, block.faults if block is not None else None, seed, realtime)  # type: ignore[arg-type]

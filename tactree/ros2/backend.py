@@ -121,6 +121,8 @@ class Ros2Backend:
         self.ticks = 0
         """Ticks (calls of :meth:`step`) so far."""
         self._now = 0.0
+        self._epoch = 0.0
+        self._tick_at = math.nan
         self.physics_time = math.nan
         """The simulated cell's physics time [s] after the last step (lock-step only)."""
         self._clock_seen = math.nan
@@ -158,6 +160,7 @@ class Ros2Backend:
             else:
                 self._until(lambda: all(t in self._latest for t in self._sensor_topics()), connect_timeout,
                             "no sensor data from the cell")
+                self._epoch = self._now
         except BaseException:
             self._shutdown()
             raise
@@ -302,7 +305,9 @@ class Ros2Backend:
 
     # -- the Backend protocol ---------------------------------------------------------
     def now(self) -> float:
-        return self._now
+        """Run time [s]: the simulated cell's own (which its reset restarts), or a real cell's ``/clock`` since the run
+        connected."""
+        return self._now - self._epoch
 
     def step(self, dt: float) -> None:
         if self.failure is not None:
@@ -312,7 +317,9 @@ class Ros2Backend:
             if self.lockstep:
                 self._lockstep(dt)
             else:
-                target = self._now + dt
+                # Ticks on the cell's clock at fixed instants, so that a slow tick is caught up and the rate kept.
+                self._tick_at = (self._now if math.isnan(self._tick_at) else self._tick_at) + dt
+                target = self._tick_at
                 self._until(lambda: self._now >= target - 1e-9, ANSWER_TIMEOUT + dt, f"no {rn.CLOCK}")
                 for record in [g for g in self._goals if g.result is not None and g.result.done()]:
                     self._settle(record)
@@ -320,7 +327,7 @@ class Ros2Backend:
             self._lost(str(exc))
             raise
         self.ticks += 1
-        t = self._now
+        t = self.now()
         for arm in self.arms.values():
             arm.update(t)
 

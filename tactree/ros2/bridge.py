@@ -6,7 +6,8 @@ FollowJointTrajectory action (played as a joint trajectory controller plays it, 
 GripperCommand action and the taping gun's ToolCycle action; halting a goal is cancelling it. The board camera takes a
 capture on request. ``/clock`` carries the run time.
 
-The physics advances only through the StepWorld service, in lock-step with the client: a goal accepted before a step
+The physics advances only through the StepWorld service, in lock-step with the client (or, with ``realtime``, on a
+wall-clock timer and with no StepWorld, as a real cell runs): a goal accepted before a step
 request acts from that step's first physics step, every sensor is published stamped with the new time before the
 answer, and the answer names the goals that ended. Everything runs in one thread, so a run over DDS is the same run
 as in process. ResetWorld rebuilds the cell with a seed and faults; the fault draw is a Trigger service.
@@ -73,7 +74,8 @@ class _Goal:
 class CellBridge:
     """One simulated cell served on ROS 2; see the module docstring."""
 
-    def __init__(self, cell: Cell, faults: SimFaults | None = None, seed: int = 0, context: Context | None = None) -> None:
+    def __init__(self, cell: Cell, faults: SimFaults | None = None, seed: int = 0, context: Context | None = None,
+                 realtime: float | None = None) -> None:
         self.cell = cell
         self.context = context or Context()
         if not self.context.ok():
@@ -106,7 +108,10 @@ class CellBridge:
         self._points = {cam: node.create_publisher(PointCloud2, rn.camera_points(cam), 2) for cam in self.sim.cameras}
         for cam in self.sim.cameras:
             node.create_service(Trigger, rn.camera_capture(cam), lambda req, resp, c=cam: self._capture(c, resp))
-        node.create_service(StepWorld, rn.STEP_WORLD, self._step)
+        if realtime is None:
+            node.create_service(StepWorld, rn.STEP_WORLD, self._step)
+        else:  # a cell that runs on its own clock, as a real one does: no lock-step
+            node.create_timer(realtime, lambda: self._advance(realtime))
         node.create_service(ResetWorld, rn.RESET_WORLD, self._reset)
         node.create_service(Trigger, rn.FAULT_DRAW, self._fault_draw)
         self.executor = SingleThreadedExecutor(context=self.context)
@@ -182,17 +187,21 @@ class CellBridge:
         return self.sim.tools["taping_gun"].trigger(goal.frame)
 
     # -- services ----------------------------------------------------------------------
-    def _step(self, request: Any, response: Any) -> Any:
-        """Advance the physics by the requested duration (0: only publish the sensors), end the goals whose commands
-        ended, publish every sensor at the new time."""
-        dt = seconds(request.duration)
+    def _advance(self, dt: float) -> list[_Goal]:
+        """Advance the physics by ``dt`` (0: not at all), end the goals whose commands ended, publish every sensor at
+        the new time; the goals that ended."""
         if dt > 0:
             self.sim.step(dt)
-        t = self.sim.clock.now()
         ended = [g for g in self._goals.values() if g.command.done and not g.ended.done()]
         for goal in ended:
             goal.ended.set_result(True)
-        self.publish(t)
+        self.publish(self.sim.clock.now())
+        return ended
+
+    def _step(self, request: Any, response: Any) -> Any:
+        """StepWorld: :meth:`_advance` by the requested duration, and answer with the new time and the goals that ended."""
+        ended = self._advance(seconds(request.duration))
+        t = self.sim.clock.now()
         response.time = to_time(t)
         response.run_time, response.physics_time = float(t), float(self.sim.data.time)
         response.ended_goals = [UUID(uuid=list(g.uuid)) for g in ended]
@@ -299,9 +308,10 @@ def fault_draw_json(sample: FaultSample) -> dict[str, Any]:
     }
 
 
-def serve(cell: Cell, faults: SimFaults | None, seed: int) -> None:
-    """Run the bridge until interrupted, printing :data:`~tactree.ros2.names.READY` once it serves."""
-    bridge = CellBridge(cell, faults, seed)
+def serve(cell: Cell, faults: SimFaults | None, seed: int, realtime: float | None = None) -> None:
+    """Run the bridge until interrupted, printing :data:`~tactree.ros2.names.READY` once it serves; with ``realtime``
+    [s] it steps by that much on a wall-clock timer instead of in lock-step."""
+    bridge = CellBridge(cell, faults, seed, realtime=realtime)
     bridge.publish(bridge.sim.clock.now())
     print(f"{rn.READY}: cell `{cell.name}`, seed {seed}, {len(bridge.names)} arm(s)", flush=True)
     try:
