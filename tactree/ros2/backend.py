@@ -30,6 +30,7 @@ from action_msgs.msg import GoalStatus
 from control_msgs.action import FollowJointTrajectory, GripperCommand
 from control_msgs.msg import JointTrajectoryControllerState
 from geometry_msgs.msg import PoseStamped, WrenchStamped
+from rcl_interfaces.msg import ParameterType
 from rcl_interfaces.srv import GetParameters
 from rclpy.action import ActionClient
 from rclpy.context import Context
@@ -139,7 +140,7 @@ class Ros2Backend:
         self._stepper = self.node.create_client(StepWorld, rn.STEP_WORLD)
         try:
             self.lockstep = self._connect(connect_timeout)
-            params = self._bridge_parameters() if self.lockstep else {}
+            params = self._bridge_parameters(connect_timeout) if self.lockstep else {}
             if self.lockstep and params.get("cell") != cell.name:
                 raise BackendError(f"the ROS 2 cell serves cell `{params.get('cell')}`, the spec needs `{cell.name}`")
             self.timestep = float(params.get("physics_timestep", CONTROLLER_PERIOD))
@@ -155,7 +156,7 @@ class Ros2Backend:
             for device in (*self.arms.values(), *self.grippers.values(), *self.tools.values()):
                 device.wait_for_server(connect_timeout)
             if self.lockstep:
-                self._reset(0 if seed is None else int(seed), faults)
+                self._reset(0 if seed is None else int(seed), faults, connect_timeout)
                 self._lockstep(0.0)
             else:
                 self._until(lambda: all(t in self._latest for t in self._sensor_topics()), connect_timeout,
@@ -179,20 +180,23 @@ class Ros2Backend:
         raise BackendError(f"no ROS 2 cell answered within {timeout:g} s: no {rn.STEP_WORLD} service and no {rn.CLOCK} "
                            f"(start one with `tactree serve CELL`; ROS_DOMAIN_ID={os.environ.get('ROS_DOMAIN_ID', '0')})")
 
-    def _bridge_parameters(self) -> dict[str, Any]:
+    def _bridge_parameters(self, timeout: float) -> dict[str, Any]:
+        """What the bridge says of itself: the cell it serves, its physics time step, its gripper speed."""
         client = self.node.create_client(GetParameters, f"/{rn.BRIDGE_NODE}/get_parameters")
-        if not client.wait_for_service(timeout_sec=CONNECT_TIMEOUT):
+        if not client.wait_for_service(timeout_sec=timeout):
             raise BackendError(f"the cell bridge `{rn.BRIDGE_NODE}` serves no parameters")
         keys = ["cell", "physics_timestep", "gripper_speed"]
         answer = self._call(client, GetParameters.Request(names=keys), ANSWER_TIMEOUT * 5, "the cell bridge's parameters")
         values = {}
         for key, value in zip(keys, answer.values, strict=True):
-            values[key] = value.string_value if value.type == 4 else value.double_value
+            values[key] = value.string_value if value.type == ParameterType.PARAMETER_STRING else value.double_value
         return values
 
-    def _reset(self, seed: int, faults: SimFaults | None) -> None:
+    def _reset(self, seed: int, faults: SimFaults | None, timeout: float) -> None:
+        """Rebuild the simulated cell with the run's seed and faults (none: the ones the bridge was started with)."""
         client = self.node.create_client(ResetWorld, rn.RESET_WORLD)
-        client.wait_for_service(timeout_sec=CONNECT_TIMEOUT)
+        if not client.wait_for_service(timeout_sec=timeout):
+            raise BackendError(f"the cell bridge serves no {rn.RESET_WORLD}")
         request = ResetWorld.Request(seed=seed, faults=json.dumps(si_values(faults)) if faults is not None else "")
         answer = self._call(client, request, RESET_TIMEOUT, "the cell's reset")
         if not answer.success:
@@ -233,7 +237,6 @@ class Ros2Backend:
         from tactree.ros2.bag import BagWriter
 
         self._bag = BagWriter(path)
-
 
     def latest(self, topic: str) -> Any:
         msg = self._latest.get(topic)
