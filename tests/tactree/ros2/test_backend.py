@@ -10,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import yaml
 
 from tactree.api import load, run
 from tactree.backend import CommandStatus
@@ -76,9 +77,15 @@ def test_a_ros2_run_writes_a_rosbag2_that_rosbags_and_mcap_read(bridge: BridgePr
     assert counts["/clock"] >= 100 and counts["/left/joint_states"] == counts["/clock"]
     assert counts["/left/tactile"] == counts["/clock"]
     assert list(state.name)[:1] == ["left_shoulder_pan_joint"] and len(state.position) == 7
-    metadata = (bag / "metadata.yaml").read_text()
+    # What rosbag2 (Jazzy's rosbag2_storage/yaml.hpp) decodes from a version-9 metadata file.
+    info = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+    assert info["version"] == 9 and info["storage_identifier"] == "mcap"
+    assert {"relative_file_paths", "files", "custom_data", "ros_distro", "duration", "starting_time", "message_count"} <= set(info)
+    assert info["message_count"] == sum(counts.values())
+    topics = {t["topic_metadata"]["name"]: t["topic_metadata"] for t in info["topics_with_message_count"]}
+    assert all(isinstance(t["offered_qos_profiles"], list) and t["serialization_format"] == "cdr" for t in topics.values())
     installed = json.loads((Path(sys.prefix) / "share/tactree_msgs/msg/TactileArray.json").read_text())["type_hashes"][0]["hash_string"]
-    assert installed in metadata  # the connection carries the type hash of the interface built here
+    assert topics["/left/tactile"]["type_description_hash"] == installed  # the type hash of the interface built here
 
     from mcap.reader import make_reader
     from mcap_ros2.decoder import DecoderFactory
