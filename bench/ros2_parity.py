@@ -1,5 +1,6 @@
 """The ros2 backend against ``tactree serve``, side by side with the same runs in process.
 
+* **hand parity**: the HITL grasp of a hand cell (thesis ch. 5) at 100 Hz, each seed on both backends;
 * **parity**: each spec and seed on ``sim`` and on ``ros2`` (the bridge in another process, reset to the same
   seed and the same ``--faults``, the thesis cell's by default): status, failing node, ticks, run time, wall time
   per tick;
@@ -56,6 +57,31 @@ def parity(specs: list[Path], seeds: list[int], faults: Path | None) -> list[dic
             print(f"{spec.name} seed {seed}: sim {local.status} {local.ticks} ticks {r['sim']['wall_per_tick_ms']:.2f} ms/tick | "
                   f"ros2 {remote.status} {remote.ticks} ticks {r['ros2']['wall_per_tick_ms']:.2f} ms/tick | "
                   f"same failing node: {r['sim']['failing'] == r['ros2']['failing']}", flush=True)
+    return rows
+
+
+def hand_parity(seeds: list[int]) -> list[dict[str, Any]]:
+    """The HITL grasp of a hand cell (ch. 5) at 100 Hz on both backends, against a bridge of the hand cell."""
+    spec = REPO / "task_specs/hitl_gripper_fixed_object.yaml"
+    bridge = start_bridge(REPO / "task_specs/cells/gripper_fixed_object.yaml", DOMAIN + 10)
+    saved = os.environ.get("ROS_DOMAIN_ID")
+    os.environ["ROS_DOMAIN_ID"] = str(DOMAIN + 10)
+    rows = []
+    try:
+        for seed in seeds:
+            local = run(spec, backend="sim", seed=seed, rate=100.0)
+            remote = run(spec, backend="ros2", seed=seed, rate=100.0)
+            same = local.to_json() | {"wall_time": 0} == remote.to_json() | {"wall_time": 0}
+            rows.append({"spec": spec.name, "seed": seed, "sim": {"status": local.status, "ticks": local.ticks,
+                                                                   "wall_per_tick_ms": 1e3 * local.wall_time / local.ticks},
+                         "ros2": {"status": remote.status, "ticks": remote.ticks, "wall_per_tick_ms": 1e3 * remote.wall_time / remote.ticks},
+                         "identical_result": same})
+            r = rows[-1]
+            print(f"{spec.name} seed {seed} at 100 Hz: sim {local.status} {local.ticks} ticks {r['sim']['wall_per_tick_ms']:.2f} ms/tick | "
+                  f"ros2 {remote.status} {remote.ticks} ticks {r['ros2']['wall_per_tick_ms']:.2f} ms/tick | same result: {same}", flush=True)
+    finally:
+        os.environ["ROS_DOMAIN_ID"] = saved or ""
+        bridge.stop()
     return rows
 
 
@@ -163,6 +189,8 @@ def main() -> None:
                                   "paced": paced(REPO / "task_specs/place_lu11.yaml")}
     finally:
         bridge.stop()
+    report["hand"] = hand_parity(args.seeds)
+    os.environ.update(ros_env(DOMAIN))
     report["kills"] = kills(args.kills)
     if args.json:
         args.json.write_text(json.dumps(report, indent=2) + "\n")

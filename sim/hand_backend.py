@@ -19,10 +19,18 @@ from tactree.sim.hands import HandRig, build_hand
 from tactree.sim.operator import SimulatedOperator, draw_subjects
 from tactree.sim.run_clock import RunClock
 
-__all__ = ["HandBackend", "SimHand", "OperatorInterface", "MOTORS"]
+__all__ = ["HandBackend", "SimHand", "OperatorInterface", "MOTORS", "checked_velocity"]
 
 MOTORS = ("under", "over")
 """The vibration motors of the band encoding: under the band, over it (§5.4.2)."""
+
+
+def checked_velocity(velocity: np.ndarray, joints: int) -> np.ndarray:
+    """``velocity`` as an array of ``joints`` finite numbers, or the :class:`~tactree.errors.BackendError` saying why not."""
+    v = np.asarray(velocity, dtype=float)
+    if v.shape != (joints,) or not np.all(np.isfinite(v)):
+        raise BackendError(f"a hand velocity is {joints} finite numbers, got {v.shape}")
+    return v
 
 
 class SimHand:
@@ -51,10 +59,7 @@ class SimHand:
         return self._reading[1].copy()
 
     def set_velocity(self, velocity: np.ndarray) -> None:
-        v = np.asarray(velocity, dtype=float)
-        if v.shape != self.velocity.shape or not np.all(np.isfinite(v)):
-            raise BackendError(f"a hand velocity is {self.velocity.size} finite numbers, got {v.shape}")
-        self.velocity = v
+        self.velocity = checked_velocity(velocity, self.velocity.size)
 
     def stop(self) -> None:
         self.velocity = np.zeros_like(self.velocity)

@@ -41,7 +41,7 @@ def create_backend(name: BackendName | str, spec: Spec, seed: int | None = None,
     except ValueError:
         raise BackendError(f"unknown backend `{name}`; choose one of {', '.join(b.value for b in BackendName)}") from None
     block = faults if faults is not None else spec.faults
-    if spec.cell.hand is not None:
+    if spec.cell.hand is not None and backend is not BackendName.ros2:
         return _own_world_backend("hand", backend, spec, seed)
     if spec.cell.cords and spec.cell.board is None:
         return _own_world_backend("cord", backend, spec, seed)

@@ -13,9 +13,14 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/HmmPosterior.msg"
   "msg/Gain.msg"
   "msg/GraspLoop.msg"
+  "msg/EmgChunk.msg"
   "srv/StepWorld.srv"
   "srv/ResetWorld.srv"
+  "srv/Vibrate.srv"
+  "srv/EmgCalibration.srv"
+  "srv/DescribeHand.srv"
   "action/ToolCycle.action"
+  "action/HandVelocity.action"
   DEPENDENCIES builtin_interfaces std_msgs unique_identifier_msgs action_msgs
 )
 

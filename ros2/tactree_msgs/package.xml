@@ -3,7 +3,7 @@
 <package format="3">
   <name>tactree_msgs</name>
   <version>0.1.0</version>
-  <description>Message types of tactree run logs that ROS 2 has no type for: taxel arrays with their contact indicator, HMM state posteriors, gains; and the lock-step, reset and tool interfaces of a cell served by `tactree serve`.</description>
+  <description>Message types of tactree run logs that ROS 2 has no type for: taxel arrays with their contact indicator, HMM state posteriors, gains; and the lock-step, reset, tool, hand and human-interface interfaces of a cell served by `tactree serve`.</description>
   <maintainer email="tactree@example.org">tactree developers</maintainer>
   <license>Apache-2.0</license>
   <buildtool_depend>ament_cmake</buildtool_depend>

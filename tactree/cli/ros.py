@@ -43,8 +43,8 @@ def _serve(path: Path, faults: Path | None, seed: int, realtime: float | None) -
     block = load_faults(faults, cell) if faults is not None else None
     if block is not None and not isinstance(block.faults, SimFaults):
         raise BackendError(f"{faults}: `tactree serve` simulates the cell; its faults block must be written for `sim`")
-    if cell.board is None:
-        raise BackendError(f"{path}: `tactree serve` serves harness cells; `{cell.name}` has no board")
+    if cell.board is None and cell.hand is None:
+        raise BackendError(f"{path}: `tactree serve` serves harness and hand cells; `{cell.name}` is a cord cell")
     try:
         from tactree.ros2.bridge import serve
     except ImportError as exc:

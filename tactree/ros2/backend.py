@@ -41,9 +41,9 @@ from rclpy.task import Future
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState, PointCloud2, Range
 from std_srvs.srv import Trigger
-from tactree_msgs.action import ToolCycle
-from tactree_msgs.msg import TactileArray
-from tactree_msgs.srv import ResetWorld, StepWorld
+from tactree_msgs.action import HandVelocity, ToolCycle
+from tactree_msgs.msg import EmgChunk, TactileArray
+from tactree_msgs.srv import DescribeHand, EmgCalibration, ResetWorld, StepWorld, Vibrate
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
 from tactree.backend import Command, CommandStatus
@@ -55,6 +55,7 @@ from tactree.ros2 import names as rn
 from tactree.ros2.messages import cloud_points, pose_of, range_value, seconds, to_duration
 from tactree.sim.arm import plan_motion, settle_verdict
 from tactree.sim.end_effectors import tool_tcp
+from tactree.sim.hand_backend import MOTORS, checked_velocity
 from tactree.sim.ik import ArmIK
 from tactree.sim.spatial import TOOL_DOWN, quat_from_rpy, rpy_matrix
 from tactree.units import si_values
@@ -151,9 +152,9 @@ class Ros2Backend:
             gun_arms = [a for a, m in cell.arms.items() if m.tool == "taping_gun"]
             self.tools: dict[str, Ros2Tool] = {"taping_gun": Ros2Tool(self, names[gun_arms[0]])} if gun_arms else {}
             self.cameras = {"board": Ros2Camera(self, "board")} if cell.board is not None else {}
-            self.hands: dict = {}
-            self.human = None
-            for device in (*self.arms.values(), *self.grippers.values(), *self.tools.values()):
+            self.hands: dict[str, Ros2Hand] = {"hand": Ros2Hand(self, connect_timeout)} if cell.hand is not None else {}
+            self.human: Ros2Human | None = Ros2Human(self, connect_timeout) if cell.hand is not None else None
+            for device in self._devices():
                 device.wait_for_server(connect_timeout)
             if self.lockstep:
                 self._reset(0 if seed is None else int(seed), faults, connect_timeout)
@@ -219,14 +220,17 @@ class Ros2Backend:
         self._until(future.done, timeout, f"no answer from {what}")
         return future.result()
 
-    def _subscribe(self, msg_type: Any, topic: str) -> None:
-        """Keep the latest message of ``topic``; it arrives serialized, as DDS carried it, for the bag."""
+    def _subscribe(self, msg_type: Any, topic: str, each: Callable[[Any], None] | None = None) -> None:
+        """Keep the latest message of ``topic`` (and hand each to ``each``); it arrives serialized, as DDS carried it,
+        for the bag."""
         name = f"{msg_type.__module__.split('.')[0]}/msg/{msg_type.__name__}"
 
         def keep(raw: bytes) -> None:
             msg = deserialize_message(raw, msg_type)
             self._latest[topic] = msg
             self._counts[topic] = self._counts.get(topic, 0) + 1
+            if each is not None:
+                each(msg)
             if self._bag is not None:
                 self._bag.write(topic, name, _ns(msg.header.stamp), raw)
 
@@ -244,8 +248,12 @@ class Ros2Backend:
             raise WorldLost(f"no message on {topic}")
         return msg
 
+    def _devices(self) -> tuple[Any, ...]:
+        """Every device that can be moving: arms, grippers, tools, hands."""
+        return (*self.arms.values(), *self.grippers.values(), *self.tools.values(), *self.hands.values())
+
     def _sensor_topics(self) -> list[str]:
-        return [t for d in (*self.arms.values(), *self.grippers.values()) for t in d.topics]
+        return [t for d in (*self._devices(), *([self.human] if self.human is not None else [])) for t in d.topics]
 
     def _on_clock(self, raw: bytes) -> None:
         msg = deserialize_message(raw, Clock)
@@ -371,8 +379,10 @@ class Ros2Backend:
 
     def stop_all(self) -> None:
         """Stop every device and cancel every goal, and wait until the cell has them (unless it is gone)."""
-        for device in (*self.arms.values(), *self.grippers.values(), *self.tools.values()):
+        for device in self._devices():
             device.stop()
+        if self.human is not None:
+            self.human.stop()
         for cmd in self._issued:
             cmd.cancel()
         if self.failure is None:
@@ -655,3 +665,93 @@ class Ros2Camera:
 
 def _ns(stamp: Any) -> int:
     return int(stamp.sec) * 1_000_000_000 + int(stamp.nanosec)
+
+
+class Ros2Hand:
+    """A hand behind a HandVelocity action (a velocity until cancelled or replaced), its readings a topic and its
+    description a service (:class:`~tactree.backend.Hand`)."""
+
+    def __init__(self, backend: Ros2Backend, timeout: float) -> None:
+        self.name, self._backend = "hand", backend
+        self._client = ActionClient(backend.node, HandVelocity, rn.HAND_VELOCITY)
+        backend._subscribe(TactileArray, rn.HAND_TACTILE)
+        self.topics = (rn.HAND_TACTILE,)
+        describe = backend.node.create_client(DescribeHand, rn.HAND_DESCRIBE)
+        if not describe.wait_for_service(timeout_sec=timeout):
+            raise BackendError(f"the cell describes no hand at {rn.HAND_DESCRIBE}")
+        d = backend._call(describe, DescribeHand.Request(), timeout, "the hand's description")
+        self.fingers = tuple(d.fingers)
+        self.features = int(d.features)
+        self.synergy = np.asarray(d.synergy, dtype=float)
+        self.joint_fingers = np.asarray(d.joint_fingers, dtype=int)
+        self.pad_normals = np.asarray(d.pad_normals, dtype=float).reshape(-1, 3) if len(d.pad_normals) else None
+        self.taxel_pitch = None if math.isnan(d.taxel_pitch) else float(d.taxel_pitch)
+        self._command: GoalCommand | None = None
+
+    def wait_for_server(self, timeout: float) -> None:
+        if not self._client.wait_for_server(timeout_sec=timeout):
+            raise BackendError(f"no HandVelocity server at {rn.HAND_VELOCITY}")
+
+    def tactile(self) -> np.ndarray:
+        msg = self._backend.latest(rn.HAND_TACTILE)
+        return np.asarray(msg.voltages, dtype=float).reshape(msg.rows, msg.cols)
+
+    def set_velocity(self, velocity: np.ndarray) -> None:
+        v = checked_velocity(velocity, self.synergy.size)
+        self._drive(v)
+
+    def _drive(self, v: np.ndarray) -> GoalCommand:
+        if self._command is not None and self._command.status is CommandStatus.RUNNING:
+            self._command.status = CommandStatus.CANCELLED  # the next goal replaces it on the cell
+        cmd = GoalCommand(self.name, "velocity")
+        self._command = cmd
+        return self._backend.send_goal(self._client, rn.HAND_VELOCITY, HandVelocity.Goal(velocity=[float(x) for x in v]), cmd,
+                                       lambda result, status: None)
+
+    def stop(self) -> None:
+        """Hold every joint where it is: the running velocity goal cancelled (a zero one sent first if none runs)."""
+        cmd = self._command if self._command is not None and self._command.status is CommandStatus.RUNNING else self._drive(np.zeros(self.synergy.size))
+        cmd.cancel()
+        self._command = None
+
+
+class Ros2Human:
+    """The operator's armband (:class:`~tactree.backend.HumanInterface`): sEMG chunks on a topic, the calibration and
+    the vibration motors as services."""
+
+    def __init__(self, backend: Ros2Backend, timeout: float) -> None:
+        self._backend = backend
+        self._chunks: list[np.ndarray] = []
+        self._channels = 0
+        backend._subscribe(EmgChunk, rn.HUMAN_EMG, self._keep)
+        self.topics = (rn.HUMAN_EMG,)
+        self._calibration = backend.node.create_client(EmgCalibration, rn.HUMAN_CALIBRATION)
+        self._vibrate = backend.node.create_client(Vibrate, rn.HUMAN_VIBRATE)
+        for client, name in ((self._calibration, rn.HUMAN_CALIBRATION), (self._vibrate, rn.HUMAN_VIBRATE)):
+            if not client.wait_for_service(timeout_sec=timeout):
+                raise BackendError(f"the cell serves no {name}")
+
+    def _keep(self, msg: Any) -> None:
+        self._channels = int(msg.channels)
+        self._chunks.append(np.asarray(msg.samples, dtype=float).reshape(-1, msg.channels))
+
+    def emg(self) -> np.ndarray:
+        out = np.concatenate(self._chunks) if self._chunks else np.zeros((0, self._channels))
+        self._chunks = []
+        return out
+
+    def calibration(self) -> tuple[np.ndarray, np.ndarray]:
+        answer = self._backend._call(self._calibration, EmgCalibration.Request(), ANSWER_TIMEOUT * 5, "the armband's calibration")
+        return np.asarray(answer.samples, dtype=float).reshape(-1, answer.channels), np.asarray(answer.cues)
+
+    def vibrate(self, pattern: str, intensity: float) -> Command:
+        answer = self._backend._call(self._vibrate, Vibrate.Request(pattern=pattern, intensity=float(intensity)), ANSWER_TIMEOUT,
+                                     "the vibration motors")
+        if not answer.success:
+            raise BackendError(answer.message)
+        return Command("human", "vibrate", CommandStatus.SUCCEEDED)
+
+    def stop(self) -> None:
+        if self._backend.failure is None:
+            for motor in MOTORS:
+                self.vibrate(motor, 0.0)

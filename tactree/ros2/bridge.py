@@ -34,17 +34,19 @@ from rclpy.task import Future
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState, PointCloud2, Range
 from std_srvs.srv import Trigger
-from tactree_msgs.action import ToolCycle
-from tactree_msgs.msg import TactileArray
-from tactree_msgs.srv import ResetWorld, StepWorld
+from tactree_msgs.action import HandVelocity, ToolCycle
+from tactree_msgs.msg import EmgChunk, TactileArray
+from tactree_msgs.srv import DescribeHand, EmgCalibration, ResetWorld, StepWorld, Vibrate
 from unique_identifier_msgs.msg import UUID
 
 from tactree.backend import TAXEL_PITCH, Command, CommandStatus
 from tactree.cell import Cell
+from tactree.errors import BackendError
 from tactree.faults import SimFaults
 from tactree.ros2 import names as rn
 from tactree.ros2.messages import (
     controller_state,
+    header,
     joint_state,
     point_cloud,
     pose_stamped,
@@ -57,8 +59,14 @@ from tactree.ros2.messages import (
 from tactree.sim.backend import SimBackend
 from tactree.sim.fault_sample import FaultSample
 from tactree.sim.finger_sensors import TOF_RANGE
+from tactree.sim.hand_backend import HandBackend
 
 __all__ = ["CellBridge", "serve"]
+
+
+RESULT_TIMEOUT = 2
+"""How long [s, wall] a server keeps an ended goal (rclpy's default is 900 s): a client asks for each result when its goal
+is accepted, and a hand's velocity goals come one a tick, which the servers' status messages would otherwise pile up."""
 
 
 @dataclass
@@ -85,13 +93,16 @@ class CellBridge:
         self.sim = self._build(faults, seed)
         self.names = rn.all_arm_names(cell)
         self._goals: dict[bytes, _Goal] = {}
+        self._hand_command: Command | None = None
         node = self.node
         node.declare_parameter("cell", cell.name)
-        node.declare_parameter("physics_timestep", float(self.sim.model.opt.timestep))
+        node.declare_parameter("physics_timestep", self._timestep())
         node.declare_parameter("gripper_speed", 0.05)
         self._clock = node.create_publisher(Clock, rn.CLOCK, 10)
         self._pubs: dict[str, dict[str, Any]] = {}
         self._servers: list[ActionServer] = []
+        if cell.hand is not None:
+            self._serve_hand()
         for arm, n in self.names.items():
             pubs = {"joints": node.create_publisher(JointState, n.joint_states, 10),
                     "wrench": node.create_publisher(WrenchStamped, n.wrench, 10),
@@ -117,13 +128,69 @@ class CellBridge:
         self.executor = SingleThreadedExecutor(context=self.context)
         self.executor.add_node(node)
 
-    def _build(self, faults: SimFaults | None, seed: int) -> SimBackend:
-        """The cell, with its cameras' renderers made (the first capture makes its GL context, which takes a while), so
-        that a capture answers within the client's answer timeout."""
+    def _build(self, faults: SimFaults | None, seed: int) -> Any:
+        """The cell (a harness cell, or a hand cell with its operator), with its cameras' renderers made (the first
+        capture makes its GL context, which takes a while), so that a capture answers within the client's answer
+        timeout."""
+        if self.cell.hand is not None:
+            return HandBackend(self.cell, seed)
         sim = SimBackend(self.cell, faults, seed)
         for camera in sim.cameras.values():
             camera.point_cloud()
         return sim
+
+    def _timestep(self) -> float:
+        """The physics time step [s] (a hand cell's physics steps once per tick: 0)."""
+        return float(self.sim.model.opt.timestep) if isinstance(self.sim, SimBackend) else 0.0
+
+    def _physics_time(self) -> float:
+        return float(self.sim.data.time) if isinstance(self.sim, SimBackend) else float(self.sim.clock.t)
+
+    def _serve_hand(self) -> None:
+        """A hand cell: the hand's tactile readings and velocity action, its description, and the operator's armband
+        (the sEMG stream, the cued calibration, the vibration motors)."""
+        node = self.node
+        self._pubs["hand"] = {"tactile": node.create_publisher(TactileArray, rn.HAND_TACTILE, 10),
+                              "emg": node.create_publisher(EmgChunk, rn.HUMAN_EMG, 10)}
+        self._serve(HandVelocity, rn.HAND_VELOCITY, self._hand_velocity, lambda gh: self.sim.hands["hand"].stop())
+        node.create_service(DescribeHand, rn.HAND_DESCRIBE, self._describe_hand)
+        node.create_service(EmgCalibration, rn.HUMAN_CALIBRATION, self._calibration)
+        node.create_service(Vibrate, rn.HUMAN_VIBRATE, self._vibrate)
+
+    def _hand_velocity(self, goal: Any) -> Command | str:
+        """A velocity goal runs until cancelled (the hand then holds) or replaced by the next goal (which ends it)."""
+        try:
+            self.sim.hands["hand"].set_velocity(np.asarray(goal.velocity, dtype=float))
+        except BackendError as exc:
+            return str(exc)
+        previous = self._hand_command
+        if previous is not None and not previous.done:
+            previous.status, previous.reason = CommandStatus.FAILED, "replaced by the next velocity"
+        self._hand_command = Command("hand", "velocity")
+        return self._hand_command
+
+    def _describe_hand(self, request: Any, response: Any) -> Any:
+        hand = self.sim.hands["hand"]
+        response.fingers, response.features = list(hand.fingers), int(hand.features)
+        response.synergy = [float(v) for v in hand.synergy]
+        response.joint_fingers = [int(v) for v in hand.joint_fingers]
+        response.pad_normals = [] if hand.pad_normals is None else [float(v) for v in np.ravel(hand.pad_normals)]
+        response.taxel_pitch = float("nan") if hand.taxel_pitch is None else float(hand.taxel_pitch)
+        return response
+
+    def _calibration(self, request: Any, response: Any) -> Any:
+        raw, cues = self.sim.human.calibration()
+        response.channels, response.samples, response.cues = int(raw.shape[1]), [float(v) for v in raw.ravel()], [str(c) for c in cues]
+        return response
+
+    def _vibrate(self, request: Any, response: Any) -> Any:
+        try:
+            self.sim.human.vibrate(request.pattern, request.intensity)
+        except BackendError as exc:
+            response.success, response.message = False, str(exc)
+            return response
+        response.success, response.message = True, ""
+        return response
 
     # -- actions ---------------------------------------------------------------------
     def _serve(self, action: Any, name: str, start: Callable[[Any], Command | str], cancel: Callable[[ServerGoalHandle], None]) -> None:
@@ -158,7 +225,7 @@ class CellBridge:
             return CancelResponse.ACCEPT
 
         self._servers.append(ActionServer(self.node, action, name, execute_callback=execute, goal_callback=lambda req: GoalResponse.ACCEPT,
-                                          handle_accepted_callback=accepted, cancel_callback=on_cancel))
+                                          handle_accepted_callback=accepted, cancel_callback=on_cancel, result_timeout=RESULT_TIMEOUT))
 
     def _trajectory(self, arm: str, goal: Any) -> Command | str:
         """Play a FollowJointTrajectory goal on ``arm``: its joints in any order, points from the goal's start (a first
@@ -203,9 +270,9 @@ class CellBridge:
         ended = self._advance(seconds(request.duration))
         t = self.sim.clock.now()
         response.time = to_time(t)
-        response.run_time, response.physics_time = float(t), float(self.sim.data.time)
+        response.run_time, response.physics_time = float(t), self._physics_time()
         response.ended_goals = [UUID(uuid=list(g.uuid)) for g in ended]
-        response.failure = self.sim.failure or ""
+        response.failure = getattr(self.sim, "failure", None) or ""  # a hand cell cannot diverge that way
         return response
 
     def _reset(self, request: Any, response: Any) -> Any:
@@ -222,11 +289,13 @@ class CellBridge:
                 goal.ended.set_result(True)
         self.sim.close()
         self.sim = self._build(faults, int(request.seed))
+        self._hand_command = None
         response.success, response.message = True, f"cell `{self.cell.name}` rebuilt with seed {request.seed}"
         return response
 
     def _fault_draw(self, request: Any, response: Any) -> Any:
-        response.success, response.message = True, json.dumps(fault_draw_json(self.sim.sample))
+        sample = getattr(self.sim, "sample", None)  # a hand cell draws no faults
+        response.success, response.message = True, json.dumps(fault_draw_json(sample) if sample is not None else {})
         return response
 
     def _capture(self, camera: str, response: Any) -> Any:
@@ -238,6 +307,12 @@ class CellBridge:
     # -- sensors -----------------------------------------------------------------------
     def publish(self, t: float) -> None:
         """Every sensor of the cell and the clock, stamped ``t`` (run time)."""
+        if "hand" in self._pubs:
+            hand = self.sim.hands["hand"]
+            self._pubs["hand"]["tactile"].publish(tactile_array(t, "hand", hand.tactile(), hand.taxel_pitch or float("nan")))
+            emg = self.sim.human.emg()
+            self._pubs["hand"]["emg"].publish(EmgChunk(header=header(t, "armband"), channels=int(emg.shape[1]),
+                                                       samples=[float(v) for v in emg.ravel()]))
         for arm, n in self.names.items():
             pubs, sim_arm = self._pubs[arm], self.sim.arms[arm]
             gripper = self.sim.grippers.get(arm)
@@ -293,7 +368,12 @@ def _tool_result(cmd: Command) -> Any:
     return ToolCycle.Result(success=cmd.status is CommandStatus.SUCCEEDED, message=cmd.reason or cmd.status.value)
 
 
-_results: dict[Any, Callable[[Command], Any]] = {FollowJointTrajectory: _trajectory_result, GripperCommand: _gripper_result, ToolCycle: _tool_result}
+def _hand_result(cmd: Command) -> Any:
+    return HandVelocity.Result(held=cmd.status is CommandStatus.CANCELLED)
+
+
+_results: dict[Any, Callable[[Command], Any]] = {FollowJointTrajectory: _trajectory_result, GripperCommand: _gripper_result, ToolCycle: _tool_result,
+                                                 HandVelocity: _hand_result}
 
 
 def fault_draw_json(sample: FaultSample) -> dict[str, Any]:

@@ -7,7 +7,8 @@ from dataclasses import dataclass
 
 from tactree.cell import ArmMount, Cell
 
-__all__ = ["ArmNames", "arm_names", "UR_JOINTS", "CLOCK", "STEP_WORLD", "RESET_WORLD", "FAULT_DRAW", "BRIDGE_NODE", "READY",
+__all__ = ["ArmNames", "arm_names", "UR_JOINTS", "CLOCK", "STEP_WORLD", "RESET_WORLD", "FAULT_DRAW", "BRIDGE_NODE", "READY", "HAND_TACTILE", "HAND_VELOCITY",
+           "HAND_DESCRIBE", "HUMAN_EMG", "HUMAN_CALIBRATION", "HUMAN_VIBRATE",
            "camera_capture", "camera_points", "GRIPPER_JOINT", "all_arm_names"]
 
 UR_JOINTS = ("shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint", "wrist_1_joint", "wrist_2_joint", "wrist_3_joint")
@@ -23,6 +24,18 @@ FAULT_DRAW = "/tactree/fault_draw"
 """``std_srvs/srv/Trigger``: the simulated cell's current fault draw, as JSON in the answer's message."""
 READY = "tactree serve: ready"
 """The line ``tactree serve`` prints (and flushes) once every topic, service and action is up."""
+HAND_TACTILE = "/hand/tactile"
+"""``tactree_msgs/TactileArray`` of a hand cell: one row per sensorized finger, one column per channel."""
+HAND_VELOCITY = "/hand/velocity"
+"""``tactree_msgs/action/HandVelocity``: the hand's joints at a velocity until cancelled (then it holds) or replaced."""
+HAND_DESCRIBE = "/hand/describe"
+"""``tactree_msgs/srv/DescribeHand``: the hand's fingers, channels, synergy, joint-to-finger map, normals, pitch."""
+HUMAN_EMG = "/human/emg"
+"""``tactree_msgs/EmgChunk``: the operator's armband, the samples of each step."""
+HUMAN_CALIBRATION = "/human/calibration"
+"""``tactree_msgs/srv/EmgCalibration``: a cued open/close calibration recording."""
+HUMAN_VIBRATE = "/human/vibrate"
+"""``tactree_msgs/srv/Vibrate``: set a vibration motor's duty."""
 BRIDGE_NODE = "tactree_cell"
 """The node name of ``tactree serve``; its parameters say which cell it serves and its physics time step."""
 
