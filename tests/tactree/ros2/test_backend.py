@@ -119,7 +119,7 @@ def test_the_served_cell_draws_the_faults_and_seed_the_run_asks_for(bridge: Brid
     try:
         client = backend.node.create_client(Trigger, "/tactree/fault_draw")
         assert client.wait_for_service(timeout_sec=10)
-        served = json.loads(backend._call(client, Trigger.Request(), 10, "the fault draw").message)
+        served = json.loads(backend.call(client, Trigger.Request(), 10, "the fault draw").message)
     finally:
         backend.close()
     local = SimBackend(spec.cell, faults, 3)  # type: ignore[arg-type]

@@ -1,0 +1,27 @@
+"""Commands carried by ROS 2 action goals, and how long a cell may take to answer (shared by the ros2 backend and its
+devices)."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+from tactree.backend import Command, CommandStatus
+
+__all__ = ["GoalCommand", "ANSWER_TIMEOUT"]
+
+ANSWER_TIMEOUT = 0.5
+"""Longest wait [s, wall] for any answer of a running cell: a goal's acceptance, a step, a sensor, a result."""
+
+
+@dataclass(eq=False)
+class GoalCommand(Command):
+    """A :class:`~tactree.backend.Command` carried by an action goal: cancelling it cancels the goal."""
+
+    on_cancel: Callable[[], None] | None = field(default=None, repr=False)
+
+    def cancel(self) -> None:
+        if self.status is CommandStatus.RUNNING:
+            self.status = CommandStatus.CANCELLED
+            if self.on_cancel is not None:
+                self.on_cancel()
