@@ -44,6 +44,7 @@ from tactree.ros2.devices import Ros2Camera, Ros2Gripper, Ros2Tool
 from tactree.ros2.goals import ANSWER_TIMEOUT, GoalCommand
 from tactree.ros2.hand import Ros2Hand, Ros2Human
 from tactree.ros2.messages import seconds, to_duration
+from tactree.sim.command_ledger import CommandLedger
 from tactree.units import si_values
 
 if TYPE_CHECKING:
@@ -73,7 +74,7 @@ class _Goal:
     result: Future | None = None
     cancel_wanted: bool = False
 
-class Ros2Backend:
+class Ros2Backend(CommandLedger):
     """A cell reached over ROS 2; see the module docstring."""
 
     name = "ros2"
@@ -351,18 +352,11 @@ class Ros2Backend:
         self._goals.clear()
         self._cancels.clear()
 
-    def active_commands(self) -> list[Command]:
-        self._issued = [c for c in self._issued if not c.done]
-        return list(self._issued)
-
     def stop_all(self) -> None:
         """Stop every device and cancel every goal, and wait until the cell has them (unless it is gone)."""
-        for device in self._devices():
-            device.stop()
+        super().stop_all()
         if self.human is not None:
             self.human.stop()
-        for cmd in self._issued:
-            cmd.cancel()
         if self.failure is None:
             try:
                 self._flush()
