@@ -20,15 +20,22 @@ def test_every_schema_parses_with_its_dependencies(datatype: str) -> None:
     assert datatype in decoders
 
 
+BRIDGE_ONLY = {"EmgChunk"}
+"""Messages of the package that only ``tactree serve`` and the ros2 backend exchange (an armband's sEMG chunks); the run
+log does not carry them."""
+
+
 def test_the_msg_package_holds_exactly_our_own_types_as_defined() -> None:
     ours = {t.split("/")[1] for t in ROS2_TYPES if t.startswith("tactree_msgs/")}
     files = {p.stem: p.read_text() for p in (PACKAGE / "msg").glob("*.msg")}
-    assert set(files) == ours
+    assert set(files) == ours | BRIDGE_ONLY and not ours & BRIDGE_ONLY
     for name, text in files.items():
+        if name in BRIDGE_ONLY:
+            continue
         definition = ros2_schema(f"tactree_msgs/{name}").split("=" * 80)[0]
         assert text.strip() == definition.strip()
     cmake = (PACKAGE / "CMakeLists.txt").read_text()
-    assert set(re.findall(r'"msg/(\w+)\.msg"', cmake)) == ours
+    assert set(re.findall(r'"msg/(\w+)\.msg"', cmake)) == ours | BRIDGE_ONLY
     assert "<name>tactree_msgs</name>" in (PACKAGE / "package.xml").read_text()
 
 

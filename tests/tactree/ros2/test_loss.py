@@ -4,6 +4,7 @@ the run log closed and readable; no cell at all is a clear error, exit 2."""
 from __future__ import annotations
 
 import json
+import math
 import re
 import signal
 import subprocess
@@ -16,9 +17,11 @@ from tests.tactree.ros2.conftest import TACTREE, fresh_domain, ros_env, serve
 
 HARNESS = TASK_SPECS / "harness_3branch.yaml"
 LOST = re.compile(r"no (/clock|answer from /\S+) for 0\.5 s")
-DETECTION_LIMIT = 1.5
-"""Wall time [s] from the kill to the run's exit the test allows: the 0.5 s answer timeout, the halt, the log's
-closing and the process's exit, with room for a shared 2-core machine (bench/ros2_parity.py measures it)."""
+VERDICT_LIMIT = 1.0
+"""Wall time [s] from the kill to the run's printed FAILURE the test allows: the 0.5 s answer timeout, the halt and the
+log's closing (bench/ros2_parity.py measures 0.50-0.52 s)."""
+EXIT_LIMIT = 5.0
+"""Wall time [s] from the kill to the process's exit: the interpreter's teardown follows, 0.6 s unloaded."""
 
 
 def _wait_until_ticking(proc: subprocess.Popen[str], log: Path, timeout: float = 120.0) -> None:
@@ -41,8 +44,12 @@ def test_a_killed_bridge_fails_the_run_with_the_reason_and_a_readable_log(tmp_pa
     try:
         _wait_until_ticking(run, log)
         bridge.process.send_signal(signal.SIGKILL)
-        killed = time.monotonic()
-        out, _ = run.communicate(timeout=60)
+        killed, verdict, out = time.monotonic(), math.inf, ""
+        for line in run.stdout:  # type: ignore[union-attr]
+            out += line
+            if line.startswith("FAILURE") and verdict == math.inf:
+                verdict = time.monotonic() - killed
+        run.wait(timeout=60)
         took = time.monotonic() - killed
     finally:
         bridge.stop()
@@ -50,7 +57,8 @@ def test_a_killed_bridge_fails_the_run_with_the_reason_and_a_readable_log(tmp_pa
             run.kill()
     assert run.returncode == 1, out
     assert LOST.search(out), out  # the step's answer, or a goal's acceptance the tick was waiting for
-    assert took < DETECTION_LIMIT, f"the run took {took:.2f} s to end after the kill"
+    assert verdict < VERDICT_LIMIT, f"the run printed its FAILURE {verdict:.2f} s after the kill"
+    assert took < EXIT_LIMIT, f"the run exited {took:.2f} s after the kill"
     data = json.loads(result.read_text())
     assert data["status"] == "FAILURE" and data["stopped_by"] == "world lost"
     record = read_log(log)
