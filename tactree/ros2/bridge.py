@@ -1,16 +1,18 @@
 """``tactree serve``: the MuJoCo cell as a ROS 2 node, speaking what a real cell's drivers speak.
 
 Per arm (names from the cell file's ``ros2`` block, :mod:`tactree.ros2.names`) it publishes the joint states (the
-UR joints and the gripper opening), the trajectory controller's state (the setpoints it holds), the TCP pose, the F/T wrench in the sensor frame, the taxels and the ToF range, and serves a
-FollowJointTrajectory action (played as a joint trajectory controller plays it, :meth:`SimArm.follow`), a
-GripperCommand action and the taping gun's ToolCycle action; halting a goal is cancelling it. The board camera takes a
-capture on request. ``/clock`` carries the run time.
+UR joints and the gripper opening), the trajectory controller's state (the setpoints it holds), the TCP pose, the
+F/T wrench in the sensor frame, the taxels and the ToF range, and serves a FollowJointTrajectory action (played as a
+joint trajectory controller plays it, :meth:`~tactree.sim.arm.SimArm.follow`), a GripperCommand action and the
+taping gun's ToolCycle action; halting a goal is cancelling it. The board camera takes a capture on request. A hand
+cell (ch. 5-6) is served as its hand (a HandVelocity action, its readings, its description) and the operator's
+armband (sEMG chunks, the calibration, the vibration motors). ``/clock`` carries the run time.
 
 The physics advances only through the StepWorld service, in lock-step with the client (or, with ``realtime``, on a
-wall-clock timer and with no StepWorld, as a real cell runs): a goal accepted before a step
-request acts from that step's first physics step, every sensor is published stamped with the new time before the
-answer, and the answer names the goals that ended. Everything runs in one thread, so a run over DDS is the same run
-as in process. ResetWorld rebuilds the cell with a seed and faults; the fault draw is a Trigger service.
+wall-clock timer and with no StepWorld, as a real cell runs): a goal accepted before a step request acts from that
+step's first physics step, every sensor is published stamped with the new time before the answer, and the answer
+names the goals that ended. Everything runs in one thread, so a run over DDS is the same run as in process.
+ResetWorld rebuilds the cell with a seed and faults; the fault draw is a Trigger service.
 """
 
 from __future__ import annotations
@@ -100,6 +102,7 @@ class CellBridge:
         node.declare_parameter("gripper_speed", 0.05)
         self._clock = node.create_publisher(Clock, rn.CLOCK, 10)
         self._pubs: dict[str, dict[str, Any]] = {}
+        self._hand_pubs: dict[str, Any] = {}
         self._servers: list[ActionServer] = []
         if cell.hand is not None:
             self._serve_hand()
@@ -150,8 +153,8 @@ class CellBridge:
         """A hand cell: the hand's tactile readings and velocity action, its description, and the operator's armband
         (the sEMG stream, the cued calibration, the vibration motors)."""
         node = self.node
-        self._pubs["hand"] = {"tactile": node.create_publisher(TactileArray, rn.HAND_TACTILE, 10),
-                              "emg": node.create_publisher(EmgChunk, rn.HUMAN_EMG, 10)}
+        self._hand_pubs = {"tactile": node.create_publisher(TactileArray, rn.HAND_TACTILE, 10),
+                           "emg": node.create_publisher(EmgChunk, rn.HUMAN_EMG, 10)}
         self._serve(HandVelocity, rn.HAND_VELOCITY, self._hand_velocity, lambda gh: self.sim.hands["hand"].stop())
         node.create_service(DescribeHand, rn.HAND_DESCRIBE, self._describe_hand)
         node.create_service(EmgCalibration, rn.HUMAN_CALIBRATION, self._calibration)
@@ -307,11 +310,11 @@ class CellBridge:
     # -- sensors -----------------------------------------------------------------------
     def publish(self, t: float) -> None:
         """Every sensor of the cell and the clock, stamped ``t`` (run time)."""
-        if "hand" in self._pubs:
+        if self._hand_pubs:
             hand = self.sim.hands["hand"]
-            self._pubs["hand"]["tactile"].publish(tactile_array(t, "hand", hand.tactile(), hand.taxel_pitch or float("nan")))
+            self._hand_pubs["tactile"].publish(tactile_array(t, "hand", hand.tactile(), hand.taxel_pitch or float("nan")))
             emg = self.sim.human.emg()
-            self._pubs["hand"]["emg"].publish(EmgChunk(header=header(t, "armband"), channels=int(emg.shape[1]),
+            self._hand_pubs["emg"].publish(EmgChunk(header=header(t, "armband"), channels=int(emg.shape[1]),
                                                        samples=[float(v) for v in emg.ravel()]))
         for arm, n in self.names.items():
             pubs, sim_arm = self._pubs[arm], self.sim.arms[arm]
