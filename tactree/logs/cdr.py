@@ -61,7 +61,6 @@ class _Out:
             self.f64s(*values)
 
 
-
 def _xyz(v: dict[str, float]) -> tuple[float, float, float]:
     return v["x"], v["y"], v["z"]
 
