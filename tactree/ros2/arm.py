@@ -22,10 +22,10 @@ from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
 from tactree.backend import Command, CommandStatus
 from tactree.cell import ArmMount
-from tactree.errors import BackendError, MotionError
+from tactree.errors import MotionError
 from tactree.geometry import Pose, Wrench
 from tactree.ros2 import names as rn
-from tactree.ros2.goals import GoalCommand
+from tactree.ros2.goals import GoalCommand, wait_for_action
 from tactree.ros2.messages import pose_of, to_duration
 from tactree.sim.arm import plan_motion, settle_verdict
 from tactree.sim.end_effectors import tool_tcp
@@ -53,8 +53,7 @@ class Ros2Arm:
         self._motion: _ArmMotion | None = None
 
     def wait_for_server(self, timeout: float) -> None:
-        if not self._client.wait_for_server(timeout_sec=timeout):
-            raise BackendError(f"no FollowJointTrajectory server at {self._names.trajectory}")
+        wait_for_action(self._client, self._names.trajectory, timeout)
 
     def joints(self) -> np.ndarray:
         """Measured joint angles [rad] from the joint states, in base-to-flange order."""
@@ -99,9 +98,8 @@ class Ros2Arm:
         self._send(GoalCommand(self.name, "hold"), np.zeros(1), q[None, :], base=q, guarded=True, target=np.zeros(3))
 
     def _end_motion(self) -> None:
-        m = self._motion
-        if m is not None and m.command.status is CommandStatus.RUNNING:
-            m.command.status = CommandStatus.CANCELLED  # the next goal preempts it on the cell
+        if self._motion is not None:
+            self._motion.command.preempt()
 
     def _start(self, kind: str, p_goal: np.ndarray, r_goal: np.ndarray, speed: float, guarded: bool) -> Command:
         cmd = self._backend.issue(GoalCommand(self.name, kind, details={"target": tuple(float(v) for v in p_goal)}))

@@ -154,9 +154,7 @@ class Ros2Backend(CommandLedger):
 
     def _bridge_parameters(self, timeout: float) -> dict[str, Any]:
         """What the bridge says of itself: the cell it serves, its physics time step, its gripper speed."""
-        client = self.node.create_client(GetParameters, f"/{rn.BRIDGE_NODE}/get_parameters")
-        if not client.wait_for_service(timeout_sec=timeout):
-            raise BackendError(f"the cell bridge `{rn.BRIDGE_NODE}` serves no parameters")
+        client = self.service(GetParameters, f"/{rn.BRIDGE_NODE}/get_parameters", timeout)
         keys = ["cell", "physics_timestep", "gripper_speed"]
         answer = self.call(client, GetParameters.Request(names=keys), ANSWER_TIMEOUT * 5, "the cell bridge's parameters")
         values = {}
@@ -166,9 +164,7 @@ class Ros2Backend(CommandLedger):
 
     def _reset(self, seed: int, faults: SimFaults | None, timeout: float) -> None:
         """Rebuild the simulated cell with the run's seed and faults (none: the ones the bridge was started with)."""
-        client = self.node.create_client(ResetWorld, rn.RESET_WORLD)
-        if not client.wait_for_service(timeout_sec=timeout):
-            raise BackendError(f"the cell bridge serves no {rn.RESET_WORLD}")
+        client = self.service(ResetWorld, rn.RESET_WORLD, timeout)
         request = ResetWorld.Request(seed=seed, faults=json.dumps(si_values(faults)) if faults is not None else "")
         answer = self.call(client, request, RESET_TIMEOUT, "the cell's reset")
         if not answer.success:
@@ -185,6 +181,13 @@ class Ros2Backend(CommandLedger):
             if left <= 0:
                 raise WorldLost(f"{what} for {timeout:g} s")
             self.executor.spin_once(timeout_sec=min(left, 0.05))
+
+    def service(self, srv_type: Any, name: str, timeout: float) -> Any:
+        """A client of service ``name``, once the cell serves it (a :class:`BackendError` after ``timeout`` [s])."""
+        client = self.node.create_client(srv_type, name)
+        if not client.wait_for_service(timeout_sec=timeout):
+            raise BackendError(f"the cell serves no {name}")
+        return client
 
     def call(self, client: Any, request: Any, timeout: float, what: str) -> Any:
         future = client.call_async(request)
@@ -222,7 +225,8 @@ class Ros2Backend(CommandLedger):
         return self._counts.get(topic, 0)
 
     def latest(self, topic: str) -> Any:
-        msg = self._latest.get(topic)
+        """The latest message of ``topic``; before the first, the world is lost."""
+        msg = self.received(topic)
         if msg is None:
             raise WorldLost(f"no message on {topic}")
         return msg
@@ -232,7 +236,8 @@ class Ros2Backend(CommandLedger):
         return (*self.arms.values(), *self.grippers.values(), *self.tools.values(), *self.hands.values())
 
     def _sensor_topics(self) -> list[str]:
-        return [t for d in (*self._devices(), *([self.human] if self.human is not None else [])) for t in d.topics]
+        human = (self.human.topics if self.human is not None else ())
+        return [*(t for d in self._devices() for t in d.topics), *human]
 
     def _on_clock(self, raw: bytes) -> None:
         msg = deserialize_message(raw, Clock)

@@ -17,8 +17,8 @@ from tactree_msgs.msg import TactileArray
 from tactree.backend import Command, CommandStatus
 from tactree.errors import BackendError
 from tactree.ros2 import names as rn
-from tactree.ros2.goals import ANSWER_TIMEOUT, GoalCommand
-from tactree.ros2.messages import cloud_points, range_value
+from tactree.ros2.goals import ANSWER_TIMEOUT, GoalCommand, wait_for_action
+from tactree.ros2.messages import cloud_points, range_value, tactile_values
 
 if TYPE_CHECKING:
     from tactree.ros2.backend import Ros2Backend
@@ -39,16 +39,15 @@ class Ros2Gripper:
         self._warned = False
 
     def wait_for_server(self, timeout: float) -> None:
-        if not self._client.wait_for_server(timeout_sec=timeout):
-            raise BackendError(f"no GripperCommand server at {self._names.gripper}")
+        wait_for_action(self._client, self._names.gripper, timeout)
 
     def width(self) -> float:
         msg = self._backend.latest(self._names.joint_states)
         return float(msg.position[list(msg.name).index(self._names.gripper_joint)])
 
     def move(self, width: float, speed: float, max_force: float) -> Command:
-        if self._command is not None and self._command.status is CommandStatus.RUNNING:
-            self._command.status = CommandStatus.CANCELLED  # the new goal preempts it on the cell
+        if self._command is not None:
+            self._command.preempt()
         if abs(speed - self._backend.gripper_speed) > 1e-9 and not self._warned:
             self._warned = True
             self._backend.warnings.append(f"{self.name} gripper: GripperCommand carries no speed; the driver closes at "
@@ -71,8 +70,7 @@ class Ros2Gripper:
         return self._backend.send_goal(self._client, self._names.gripper, goal, cmd, on_result)
 
     def tactile(self) -> np.ndarray:
-        msg = self._backend.latest(self._names.tactile)
-        return np.asarray(msg.voltages, dtype=float).reshape(msg.rows, msg.cols)
+        return tactile_values(self._backend.latest(self._names.tactile))
 
     def proximity(self) -> float | None:
         return range_value(self._backend.latest(self._names.proximity))
@@ -93,12 +91,11 @@ class Ros2Tool:
         self._command: GoalCommand | None = None
 
     def wait_for_server(self, timeout: float) -> None:
-        if not self._client.wait_for_server(timeout_sec=timeout):
-            raise BackendError(f"no ToolCycle server at {self._names.tool}")
+        wait_for_action(self._client, self._names.tool, timeout)
 
     def trigger(self, at: str) -> Command:
-        if self._command is not None and self._command.status is CommandStatus.RUNNING:
-            self._command.status = CommandStatus.CANCELLED
+        if self._command is not None:
+            self._command.preempt()
         cmd = self._backend.issue(GoalCommand(self.name, "trigger", details={"at": at}))
         self._command = cmd
 

@@ -6,9 +6,12 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
-from tactree.backend import Command, CommandStatus
+from rclpy.action import ActionClient
 
-__all__ = ["GoalCommand", "ANSWER_TIMEOUT"]
+from tactree.backend import Command, CommandStatus
+from tactree.errors import BackendError
+
+__all__ = ["GoalCommand", "ANSWER_TIMEOUT", "wait_for_action"]
 
 ANSWER_TIMEOUT = 0.5
 """Longest wait [s, wall] for any answer of a running cell: a goal's acceptance, a step, a sensor, a result."""
@@ -25,3 +28,14 @@ class GoalCommand(Command):
             self.status = CommandStatus.CANCELLED
             if self.on_cancel is not None:
                 self.on_cancel()
+
+    def preempt(self) -> None:
+        """End it here because the device's next goal replaces it on the cell (which ends it there): no cancel is sent."""
+        if self.status is CommandStatus.RUNNING:
+            self.status = CommandStatus.CANCELLED
+
+
+def wait_for_action(client: ActionClient, name: str, timeout: float) -> None:
+    """Wait up to ``timeout`` [s] for the server of ``client``'s action ``name``; a :class:`BackendError` if none comes."""
+    if not client.wait_for_server(timeout_sec=timeout):
+        raise BackendError(f"no action server at {name}")

@@ -15,7 +15,8 @@ from tactree_msgs.srv import DescribeHand, EmgCalibration, Vibrate
 from tactree.backend import Command, CommandStatus
 from tactree.errors import BackendError
 from tactree.ros2 import names as rn
-from tactree.ros2.goals import ANSWER_TIMEOUT, GoalCommand
+from tactree.ros2.goals import ANSWER_TIMEOUT, GoalCommand, wait_for_action
+from tactree.ros2.messages import tactile_values
 from tactree.sim.hand_backend import MOTORS, checked_velocity
 
 if TYPE_CHECKING:
@@ -33,10 +34,7 @@ class Ros2Hand:
         self._client = ActionClient(backend.node, HandVelocity, rn.HAND_VELOCITY)
         backend.subscribe(TactileArray, rn.HAND_TACTILE)
         self.topics = (rn.HAND_TACTILE,)
-        describe = backend.node.create_client(DescribeHand, rn.HAND_DESCRIBE)
-        if not describe.wait_for_service(timeout_sec=timeout):
-            raise BackendError(f"the cell describes no hand at {rn.HAND_DESCRIBE}")
-        d = backend.call(describe, DescribeHand.Request(), timeout, "the hand's description")
+        d = backend.call(backend.service(DescribeHand, rn.HAND_DESCRIBE, timeout), DescribeHand.Request(), timeout, "the hand's description")
         self.fingers = tuple(d.fingers)
         self.features = int(d.features)
         self.synergy = np.asarray(d.synergy, dtype=float)
@@ -46,20 +44,18 @@ class Ros2Hand:
         self._command: GoalCommand | None = None
 
     def wait_for_server(self, timeout: float) -> None:
-        if not self._client.wait_for_server(timeout_sec=timeout):
-            raise BackendError(f"no HandVelocity server at {rn.HAND_VELOCITY}")
+        wait_for_action(self._client, rn.HAND_VELOCITY, timeout)
 
     def tactile(self) -> np.ndarray:
-        msg = self._backend.latest(rn.HAND_TACTILE)
-        return np.asarray(msg.voltages, dtype=float).reshape(msg.rows, msg.cols)
+        return tactile_values(self._backend.latest(rn.HAND_TACTILE))
 
     def set_velocity(self, velocity: np.ndarray) -> None:
         v = checked_velocity(velocity, self.synergy.size)
         self._drive(v)
 
     def _drive(self, v: np.ndarray) -> GoalCommand:
-        if self._command is not None and self._command.status is CommandStatus.RUNNING:
-            self._command.status = CommandStatus.CANCELLED  # the next goal replaces it on the cell
+        if self._command is not None:
+            self._command.preempt()
         cmd = GoalCommand(self.name, "velocity")
         self._command = cmd
         return self._backend.send_goal(self._client, rn.HAND_VELOCITY, HandVelocity.Goal(velocity=[float(x) for x in v]), cmd,
@@ -82,11 +78,8 @@ class Ros2Human:
         self._channels = 0
         backend.subscribe(EmgChunk, rn.HUMAN_EMG, self._keep)
         self.topics = (rn.HUMAN_EMG,)
-        self._calibration = backend.node.create_client(EmgCalibration, rn.HUMAN_CALIBRATION)
-        self._vibrate = backend.node.create_client(Vibrate, rn.HUMAN_VIBRATE)
-        for client, name in ((self._calibration, rn.HUMAN_CALIBRATION), (self._vibrate, rn.HUMAN_VIBRATE)):
-            if not client.wait_for_service(timeout_sec=timeout):
-                raise BackendError(f"the cell serves no {name}")
+        self._calibration = backend.service(EmgCalibration, rn.HUMAN_CALIBRATION, timeout)
+        self._vibrate = backend.service(Vibrate, rn.HUMAN_VIBRATE, timeout)
 
     def _keep(self, msg: Any) -> None:
         self._channels = int(msg.channels)

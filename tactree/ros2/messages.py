@@ -19,7 +19,7 @@ from tactree_msgs.msg import TactileArray
 from tactree.geometry import Pose
 from tactree.sim.spatial import matrix_rpy, quat_from_rpy
 
-__all__ = ["to_time", "to_duration", "seconds", "header", "joint_state", "controller_state", "pose_stamped", "pose_of", "wrench_stamped", "tactile_array", "proximity_range",
+__all__ = ["to_time", "to_duration", "seconds", "header", "joint_state", "controller_state", "pose_stamped", "pose_of", "wrench_stamped", "tactile_array", "tactile_values", "proximity_range",
            "point_cloud", "cloud_points", "range_value"]
 
 
@@ -91,6 +91,11 @@ def tactile_array(t: float, frame: str, voltages: np.ndarray, pitch: float) -> T
     rows, cols = voltages.shape
     return TactileArray(header=header(t, frame), rows=rows, cols=cols, pitch=float(pitch),
                         voltages=[float(v) for v in voltages.ravel()], indicator=float("nan"))
+
+
+def tactile_values(msg: TactileArray) -> np.ndarray:
+    """The readings of a :func:`tactile_array` message, shape (rows, cols)."""
+    return np.asarray(msg.voltages, dtype=float).reshape(msg.rows, msg.cols)
 
 
 def proximity_range(t: float, frame: str, distance: float | None, max_range: float) -> Range:
