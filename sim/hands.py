@@ -26,7 +26,7 @@ import numpy as np
 
 from tactree.cell import GRIPPER_PAD_TAXELS, SENSED, HandKind, features_of
 
-__all__ = ["HandRig", "build_hand", "joint_fingers", "FINGERS", "AR10_OPEN", "AR10_CLOSED", "GRIPPER_OPEN", "GRIPPER_CLOSED",
+__all__ = ["HandRig", "build_hand", "add_gripper", "GRIPPER_PAD_HEIGHT", "joint_fingers", "FINGERS", "AR10_OPEN", "AR10_CLOSED", "GRIPPER_OPEN", "GRIPPER_CLOSED",
            "SENSOR_RANGE", "FORCE_NOISE", "TAXEL_NOISE", "PAD_NORMAL", "PAD_PITCH"]
 
 AR10_OPEN, AR10_CLOSED = 7900.0, 2500.0
@@ -71,6 +71,8 @@ _TAXEL_VOLTS, _TAXEL_SATURATION = 3.3, 4.0
 _GRIPPER_KP, _GRIPPER_KV, _GRIPPER_FORCE = 900.0, 20.0, 60.0
 _CYLINDER_RADIUS, _CYLINDER_HALF = 0.015, 0.04
 _PAD_SOLREF = (0.01, 1.0)
+GRIPPER_PAD_HEIGHT = 0.03
+"""Height of the gripper pads' centres over its base [m]."""
 
 FINGERS = {"ar10": ("thumb", "index", "middle", "ring", "little"), "gripper": ("left", "right")}
 
@@ -91,10 +93,14 @@ class HandRig:
     model: mujoco.MjModel
     data: mujoco.MjData
     rng: np.random.Generator
+    actuators: np.ndarray | None = None
+    """The model's actuators that are this hand's joints (default: all of them; a gripper on an arm shares its model)."""
     setpoint: np.ndarray = field(init=False)
     """The servos' set-points [units], one per joint (AR10: thumb, index, middle, ring, little × proximal, distal)."""
 
     def __post_init__(self) -> None:
+        if self.actuators is None:
+            self.actuators = np.arange(self.model.nu)
         self.setpoint = np.full(self.joints, self.open_units)
         self._apply()
 
@@ -108,7 +114,7 @@ class HandRig:
 
     @property
     def joints(self) -> int:
-        return self.model.nu
+        return len(self.actuators)
 
     @property
     def fingers(self) -> tuple[str, ...]:
@@ -197,9 +203,9 @@ class HandRig:
         share = (self.setpoint - self.open_units) / span
         if self.kind == "ar10":
             travel = np.tile(_JOINT_RANGE, len(FINGERS["ar10"]))
-            self.data.ctrl[:] = share * travel
+            self.data.ctrl[self.actuators] = share * travel
         else:
-            self.data.ctrl[:] = share * _STROKE
+            self.data.ctrl[self.actuators] = share * _STROKE
 
 
 def build_hand(kind: HandKind, seed: int = 0) -> HandRig:
@@ -255,13 +261,20 @@ def _build_ar10(spec: mujoco.MjSpec) -> None:
 
 
 def _build_gripper(spec: mujoco.MjSpec) -> None:
-    """Two fingers sliding toward each other along x, each with a taxel pad facing the cylinder between them."""
+    """The gripper on a fixed base, closing on the cylinder held between its fingers."""
     world = spec.worldbody
     base = world.add_body(name="base", pos=[0, 0, 0])
+    add_gripper(spec, base)
+    _suspended(world, spec, "cylinder", [0, 0, GRIPPER_PAD_HEIGHT], mujoco.mjtGeom.mjGEOM_CYLINDER, [_CYLINDER_RADIUS, _CYLINDER_HALF, 0])
+
+
+def add_gripper(spec: mujoco.MjSpec, base: mujoco.MjsBody) -> None:
+    """Two fingers sliding toward each other along ``base``'s x, each with a taxel pad facing the other, the pads'
+    centres ``GRIPPER_PAD_HEIGHT`` along its z."""
     base.add_geom(name="base", type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.06, 0.02, 0.02], pos=[0, 0, -0.03], rgba=[0.2, 0.2, 0.2, 1],
                   contype=0, conaffinity=0)
     for finger, side in (("left", -1.0), ("right", 1.0)):
-        body = base.add_body(name=f"{finger}/finger", pos=[side * (_STROKE + _PAD[2] + 0.0005), 0, 0.03])
+        body = base.add_body(name=f"{finger}/finger", pos=[side * (_STROKE + _PAD[2] + 0.0005), 0, GRIPPER_PAD_HEIGHT])
         body.add_joint(name=f"{finger}/slide", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[-side, 0, 0], range=[0, _STROKE],
                        damping=2.0, armature=0.01)
         body.add_geom(name=f"{finger}/finger", type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.004, 0.012, 0.025], pos=[side * 0.007, 0, 0],
@@ -276,7 +289,6 @@ def _build_gripper(spec: mujoco.MjSpec) -> None:
         act.set_to_position(kp=_GRIPPER_KP, kv=_GRIPPER_KV)
         act.forcelimited = mujoco.mjtLimited.mjLIMITED_TRUE
         act.forcerange = [-_GRIPPER_FORCE, _GRIPPER_FORCE]
-    _suspended(world, spec, "cylinder", [0, 0, 0.03], mujoco.mjtGeom.mjGEOM_CYLINDER, [_CYLINDER_RADIUS, _CYLINDER_HALF, 0])
 
 
 def _suspended(world: mujoco.MjsBody, spec: mujoco.MjSpec, name: str, pos: list[float], shape: mujoco.mjtGeom,

@@ -108,6 +108,13 @@ class SimulatedOperator:
         self._side = 0
         self.overshoots = 0
         """How many times the felt side flipped."""
+        self.own_intent: float | None = None
+        """An intent the operator holds of their own accord, the motors ignored (σ units; ``None``: they follow the motors)."""
+
+    def intend(self, goal: float | None) -> None:
+        """Move of one's own accord: ramp the command to ``goal`` (σ units, > 0 opens), as when opening to let an object
+        go or relaxing after; ``None`` gives the decision back to the motors."""
+        self.own_intent = goal
 
     def emg(self, dt: float, motors: Sequence[bool]) -> np.ndarray:
         """The raw sEMG [mV] of the next ``dt`` seconds, the motors vibrating as given meanwhile; shape (n, 8)."""
@@ -149,6 +156,9 @@ class SimulatedOperator:
     def _decide(self, dt: float) -> float:
         s = self.subject
         under, over = self.perceived()[:2]
+        step = s.speed * dt / s.ramp
+        if self.own_intent is not None:
+            return float(self.command + np.clip(self.own_intent - self.command, -step, step))
         side = -1 if under > 0 and under >= over else (1 if over > 0 else 0)
         if side and self._side and side != self._side:
             self.overshoots += 1
@@ -156,7 +166,6 @@ class SimulatedOperator:
         top = max(s.min_intent, s.speed * s.caution**self.overshoots)
         felt = max(under, over)
         goal = side * (s.min_intent + (top - s.min_intent) * min(1.0, s.reactivity * felt)) if side else 0.0
-        step = s.speed * dt / s.ramp
         return float(self.command + np.clip(goal - self.command, -step, step))
 
     def _drives(self, command: np.ndarray) -> np.ndarray:

@@ -1,0 +1,215 @@
+"""Force-aware motion from demonstrations (thesis §6.3.5): an HMM over the joint space of motion and grip, and its
+reproduction by Gaussian mixture regression weighted by the HMM's forward variable.
+
+A demonstration sample is y = [x_R, ẋ_R, q̇_G, f_G] (Eq. 6.13): the end effector's position [m] and velocity
+[m/s], the gripper's velocity command [closure/s, 1 = open to closed in a second] and the grip strength [V].
+Each state i has a full-covariance Gaussian over all of y (Eq. 6.14), so its covariance holds the coupling of motion
+and force. Training (:func:`train_hmm_gmr`, hmmlearn's Baum–Welch) starts from a left-to-right chain whose states
+cut every demonstration into equal spans of time, and keeps that topology (EM leaves zero transitions zero).
+
+Reproduction (:class:`HmmGmr`) is the HMM-based GMR of Calinon et al. (2010): at each step the forward variable
+
+    α_t(i) ∝ [Σ_j α_{t−1}(j) a_ji] · N(y_in; μ_i^in, Σ_i^in)
+
+is conditioned on the inputs observed now (by default the position and the grip strength), and the outputs are
+
+    ŷ_out = Σ_i α_t(i) [μ_i^out + Σ_i^{out,in} (Σ_i^in)⁻¹ (y_in − μ_i^in)],
+
+ẋ_R and q̇_G among them; the grip-force reference is μ_i^{f_G} of the most likely state. The per-state conditional
+means come from the ``gmr`` package's :meth:`gmr.GMM.condition`; with its responsibilities in place of α the
+regression is plain GMR (:meth:`HmmGmr.gmr`), which the tests check against :meth:`gmr.GMM.predict`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from gmr import GMM
+from hmmlearn.hmm import GaussianHMM
+from scipy.special import logsumexp
+from scipy.stats import multivariate_normal, norm
+
+from tactree.hmm_file import HmmFile
+
+__all__ = ["SAMPLE_FIELDS", "HmmGmr", "GmrStep", "train_hmm_gmr", "left_to_right", "align_demonstrations", "DEVICE"]
+
+SAMPLE_FIELDS = ("x", "y", "z", "vx", "vy", "vz", "gripper_velocity", "grip")
+"""The features of a sample y (Eq. 6.13), in order."""
+DEVICE = "panda+gripper"
+MIN_COVAR = 1e-5
+"""Floor added to every covariance's diagonal during training (a 3 mm standard deviation on position)."""
+
+
+@dataclass(frozen=True)
+class GmrStep:
+    """One reproduction step."""
+
+    outputs: np.ndarray
+    """ŷ_out, in the order of :attr:`HmmGmr.outputs`."""
+    alpha: np.ndarray
+    """The forward variable α_t, normalised."""
+    state: int
+    """The most likely state."""
+    grip: float
+    """The grip-force reference μ^{f_G} of that state [V]."""
+
+
+def left_to_right(demos: Sequence[np.ndarray], states: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The initial chain: start in state 0, stay or step to the next; each state's Gaussian from the samples of its
+    equal share of every demonstration's duration. Returns startprob, transmat, means and covariances."""
+    chunks: list[list[np.ndarray]] = [[] for _ in range(states)]
+    for demo in demos:
+        for i, part in enumerate(np.array_split(demo, states)):
+            chunks[i].append(part)
+    means = np.stack([np.concatenate(c).mean(axis=0) for c in chunks])
+    covars = np.stack([np.cov(np.concatenate(c).T) + MIN_COVAR * np.eye(demos[0].shape[1]) for c in chunks])
+    stay = 1.0 - states / np.mean([len(d) for d in demos])
+    transmat = np.diag(np.full(states, stay)) + np.diag(np.full(states - 1, 1 - stay), 1)
+    transmat[-1, -1] = 1.0
+    startprob = np.eye(states)[0]
+    return startprob, transmat, means, covars
+
+
+def train_hmm_gmr(demos: Sequence[np.ndarray], states: int, *, iterations: int = 50, rate: float = 100.0,
+                  notes: dict | None = None) -> HmmFile:
+    """Fit the Eq. 6.14 HMM to demonstrations (each an array of samples y, shape (T, 8), at ``rate`` Hz) by
+    Baum–Welch from :func:`left_to_right`; the result as a model file's contents."""
+    demos = [np.asarray(d, dtype=float) for d in demos]
+    if not demos or any(d.ndim != 2 or d.shape[1] != len(SAMPLE_FIELDS) for d in demos):
+        raise ValueError(f"each demonstration is an array of samples with {len(SAMPLE_FIELDS)} features")
+    if min(len(d) for d in demos) < states:
+        raise ValueError(f"a demonstration shorter than {states} samples cannot be cut into {states} states")
+    startprob, transmat, means, covars = left_to_right(demos, states)
+    hmm = GaussianHMM(n_components=states, covariance_type="full", n_iter=iterations, tol=1e-3, min_covar=MIN_COVAR,
+                      init_params="", params="tmc", random_state=0)
+    hmm.startprob_, hmm.transmat_, hmm.means_, hmm.covars_ = startprob, transmat, means, covars
+    data = np.concatenate(demos)
+    lengths = [len(d) for d in demos]
+    hmm.fit(data, lengths)
+    ends = np.cumsum([_spans(hmm.predict(d), states) for d in demos], axis=1) / rate
+    info = {"state_ends": np.stack([ends.mean(axis=0), ends.std(axis=0)], axis=1).tolist(),"rate": rate, "demonstrations": len(demos), "samples": int(data.shape[0]),
+            "log_likelihood": float(hmm.score(data, lengths)), "iterations": int(hmm.monitor_.iter), **(notes or {})}
+    return HmmFile(hmm.startprob_, hmm.transmat_, hmm.means_, hmm.covars_, device=DEVICE, finger="",
+                   observation=list(SAMPLE_FIELDS), notes=info)
+
+
+def align_demonstrations(demos: Sequence[np.ndarray], rate: float = 100.0, coarse: float = 10.0) -> list[np.ndarray]:
+    """The demonstrations warped in time onto the one of median length by dynamic time warping on position and grip
+    (each feature scaled by its spread over all demonstrations), computed at ``coarse`` Hz; the velocities are then
+    taken anew from the warped positions. A person's waits (how long the grasp took to settle) differ from one
+    demonstration to the next; aligned, the same phase falls at the same time in all of them."""
+    demos = [np.asarray(d, dtype=float) for d in demos]
+    reference = demos[int(np.argsort([len(d) for d in demos])[len(demos) // 2])]
+    keys = [0, 1, 2, 7]
+    scale = np.concatenate(demos)[:, keys].std(axis=0) + 1e-9
+    stride = max(1, int(round(rate / coarse)))
+    ref = reference[::stride, keys] / scale
+    out = []
+    for demo in demos:
+        path = _dtw(ref, demo[::stride, keys] / scale)
+        # for each coarse reference sample, the mean matched coarse demonstration sample; then at the full rate
+        matched = np.array([np.mean([j for i, j in path if i == k]) for k in range(len(ref))]) * stride
+        where = np.interp(np.arange(len(reference)) / stride, np.arange(len(ref)), matched)
+        warped = np.stack([np.interp(where, np.arange(len(demo)), demo[:, c]) for c in range(demo.shape[1])], axis=1)
+        warped[:, 3:6] = np.gradient(warped[:, :3], 1 / rate, axis=0)
+        out.append(warped)
+    return out
+
+
+def _dtw(a: np.ndarray, b: np.ndarray) -> list[tuple[int, int]]:
+    """The dynamic-time-warping path between sequences ``a`` and ``b`` (Euclidean cost), as index pairs."""
+    cost = np.linalg.norm(a[:, None, :] - b[None, :, :], axis=2)
+    n, m = cost.shape
+    acc = np.full((n + 1, m + 1), np.inf)
+    acc[0, 0] = 0.0
+    for i in range(1, n + 1):
+        row, prev = acc[i], acc[i - 1]
+        for j in range(1, m + 1):
+            row[j] = cost[i - 1, j - 1] + min(prev[j], prev[j - 1], row[j - 1])
+    i, j, path = n, m, []
+    while i > 0 and j > 0:
+        path.append((i - 1, j - 1))
+        step = int(np.argmin([acc[i - 1, j - 1], acc[i - 1, j], acc[i, j - 1]]))
+        i, j = (i - 1, j - 1) if step == 0 else (i - 1, j) if step == 1 else (i, j - 1)
+    return path[::-1]
+
+
+def _spans(path: np.ndarray, states: int) -> np.ndarray:
+    """How many samples a decoded state sequence spends in each state."""
+    return np.bincount(path, minlength=states).astype(float)
+
+
+class HmmGmr:
+    """Reproduction from a trained model: :meth:`step` at run time ``t`` from the start of the motion.
+
+    ``inputs`` are what the regression conditions on besides the phase (none by default: the phase alone, as in the
+    thesis), ``outputs`` what it returns."""
+
+    def __init__(self, model: HmmFile, inputs: Sequence[str] = (),
+                 outputs: Sequence[str] = ("x", "y", "z", "vx", "vy", "vz", "gripper_velocity")) -> None:
+        names = list(model.observation) or list(SAMPLE_FIELDS)
+        unknown = [n for n in (*inputs, *outputs) if n not in names]
+        if unknown:
+            raise ValueError(f"the model has no feature {', '.join(unknown)} (it has {', '.join(names)})")
+        if set(inputs) & set(outputs):
+            raise ValueError("a feature cannot be both an input and an output")
+        ends = np.asarray(model.notes.get("state_ends", []), dtype=float)
+        if ends.shape != (len(model.startprob), 2):
+            raise ValueError("the model file has no state ends (notes.state_ends: mean and standard deviation per state [s])")
+        self.names = names
+        self.inputs, self.outputs = list(inputs), list(outputs)
+        self._in = np.array([names.index(n) for n in inputs], dtype=int)
+        self._out = np.array([names.index(n) for n in outputs], dtype=int)
+        self._grip = names.index("grip")
+        self.means = np.asarray(model.means, dtype=float)
+        self.covars = np.asarray(model.covars, dtype=float)
+        self.ends = ends[:, 0]
+        """Mean time S_i at which state i ends, over the (aligned) demonstrations [s]."""
+        self.spread = np.maximum(ends[:, 1], 1e-3)
+        """Standard deviation of S_i [s]."""
+        self._kept = np.concatenate([self._in, self._out])
+
+    @property
+    def states(self) -> int:
+        return len(self.means)
+
+    @property
+    def duration(self) -> float:
+        """Expected duration of the whole motion [s]."""
+        return float(self.ends[-1])
+
+    def phase(self, t: float) -> np.ndarray:
+        """The forward variable α_t at time ``t`` [s]: P(S_{i−1} ≤ t < S_i), the spans' ends Gaussian."""
+        after = norm.cdf((t - self.ends) / self.spread)  # P(state i is over by t)
+        alpha = np.concatenate([[1.0], after[:-1]]) - np.concatenate([after[:-1], [0.0]])
+        alpha = np.clip(alpha, 0.0, None)
+        return alpha / alpha.sum()
+
+    def conditional_means(self, observed: np.ndarray) -> np.ndarray:
+        """μ_i^out + Σ_i^{out,in} (Σ_i^in)⁻¹ (y_in − μ_i^in) for every state i, shape (states, outputs)."""
+        if not len(self._in):
+            return self.means[:, self._out]
+        sub = GMM(self.states, priors=np.full(self.states, 1 / self.states), means=self.means[:, self._kept],
+                  covariances=self.covars[np.ix_(range(self.states), self._kept, self._kept)])
+        return sub.condition(np.arange(len(self._in)), np.asarray(observed, dtype=float)).means
+
+    def responsibilities(self, observed: np.ndarray) -> np.ndarray:
+        """The GMM responsibilities of the inputs (equal priors): N(y_in; μ_i^in, Σ_i^in), normalised."""
+        x = np.asarray(observed, dtype=float)
+        log_b = np.array([multivariate_normal.logpdf(x, self.means[i, self._in], self.covars[i][np.ix_(self._in, self._in)])
+                          for i in range(self.states)])
+        return np.exp(log_b - logsumexp(log_b))
+
+    def step(self, t: float, observed: np.ndarray | None = None) -> GmrStep:
+        """The outputs at time ``t``: the conditional means weighted by α_t (the HMM-weighted regression)."""
+        alpha = self.phase(t)
+        outputs = alpha @ self.conditional_means(np.zeros(0) if observed is None else observed)
+        state = int(np.argmax(alpha))
+        return GmrStep(outputs, alpha, state, float(self.means[state, self._grip]))
+
+    def gmr(self, observed: np.ndarray, weights: np.ndarray | None = None) -> np.ndarray:
+        """The conditional means weighted by ``weights``, by default the GMM responsibilities of the inputs: plain
+        GMR, which is :meth:`gmr.GMM.predict`."""
+        return np.asarray(self.responsibilities(observed) if weights is None else weights) @ self.conditional_means(observed)
