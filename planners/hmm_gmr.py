@@ -22,6 +22,7 @@ regression is plain GMR (:meth:`HmmGmr.gmr`), which the tests check against :met
 
 from __future__ import annotations
 
+import logging
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -87,11 +88,13 @@ def train_hmm_gmr(demos: Sequence[np.ndarray], states: int, *, iterations: int =
     hmm.startprob_, hmm.transmat_, hmm.means_, hmm.covars_ = startprob, transmat, means, covars
     data = np.concatenate(demos)
     lengths = [len(d) for d in demos]
+    logging.getLogger("hmmlearn.base").setLevel(logging.ERROR)  # a step's small loss of likelihood is in the notes, not on the console
     hmm.fit(data, lengths)
     ends = np.cumsum([_spans(hmm.predict(d), states) for d in demos], axis=1) / rate
     info = {"state_ends": np.stack([ends.mean(axis=0), ends.std(axis=0)], axis=1).tolist(),"rate": rate, "demonstrations": len(demos), "samples": int(data.shape[0]),
-            "log_likelihood": float(hmm.score(data, lengths)), "iterations": int(hmm.monitor_.iter), **(notes or {})}
-    return HmmFile(hmm.startprob_, hmm.transmat_, hmm.means_, hmm.covars_, device=DEVICE, finger="",
+            "log_likelihood": float(hmm.score(data, lengths)), "iterations": int(hmm.monitor_.iter),
+            "converged": bool(hmm.monitor_.converged), **(notes or {})}
+    return HmmFile(hmm.startprob_, hmm.transmat_, hmm.means_, _positive(hmm.covars_), device=DEVICE, finger="",
                    observation=list(SAMPLE_FIELDS), notes=info)
 
 
@@ -134,6 +137,14 @@ def _dtw(a: np.ndarray, b: np.ndarray) -> list[tuple[int, int]]:
         step = int(np.argmin([acc[i - 1, j - 1], acc[i - 1, j], acc[i, j - 1]]))
         i, j = (i - 1, j - 1) if step == 0 else (i - 1, j) if step == 1 else (i, j - 1)
     return path[::-1]
+
+
+def _positive(covars: np.ndarray) -> np.ndarray:
+    """The covariances made exactly symmetric, their eigenvalues floored far under :data:`MIN_COVAR`: EM's rounding
+    can leave a nearly singular one (a feature that does not vary in a state) a hair from positive definite."""
+    values, vectors = np.linalg.eigh((covars + np.swapaxes(covars, 1, 2)) / 2)
+    fixed = vectors @ (np.maximum(values, MIN_COVAR * 1e-3)[..., None] * np.swapaxes(vectors, 1, 2))
+    return (fixed + np.swapaxes(fixed, 1, 2)) / 2
 
 
 def _spans(path: np.ndarray, states: int) -> np.ndarray:

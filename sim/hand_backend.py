@@ -1,5 +1,7 @@
-"""The ``sim`` backend of a hand cell (thesis ch. 5): one simulated hand with its object (:mod:`tactree.sim.hands`) and
-the simulated operator at the armband (:mod:`tactree.sim.operator`) behind the human interface.
+"""The ``sim`` backend of a hand cell (thesis ch. 5–6): one simulated hand with its object (:mod:`tactree.sim.hands`) and
+the simulated operator at the armband (:mod:`tactree.sim.operator`) behind the human interface. On a ``panda`` mount
+the gripper is the Panda-like arm's end effector over a table with a block (:mod:`tactree.sim.panda`), and the arm is
+the backend's one velocity arm, ``panda``.
 
 Each :meth:`HandBackend.step` moves the hand's set-points at the velocity last set, steps the physics, and lets the
 operator live through the same time: they feel the motors as they vibrate and produce the sEMG that the next
@@ -9,6 +11,8 @@ operator live through the same time: they feel the motors as they vibrate and pr
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
 
 from tactree.backend import Command, CommandStatus
@@ -17,9 +21,10 @@ from tactree.errors import BackendError
 from tactree.perception.vibrotactile import pwm_on
 from tactree.sim.hands import HandRig, build_hand
 from tactree.sim.operator import SimulatedOperator, draw_subjects
+from tactree.sim.panda import PandaRig, build_panda
 from tactree.sim.run_clock import RunClock
 
-__all__ = ["HandBackend", "SimHand", "OperatorInterface", "MOTORS", "checked_velocity"]
+__all__ = ["HandBackend", "SimHand", "SimVelocityArm", "OperatorInterface", "MOTORS", "checked_velocity"]
 
 MOTORS = ("under", "over")
 """The vibration motors of the band encoding: under the band, over it (§5.4.2)."""
@@ -64,6 +69,28 @@ class SimHand:
     def stop(self) -> None:
         self.velocity = np.zeros_like(self.velocity)
         self.rig.hold()
+
+
+class SimVelocityArm:
+    """The :class:`~tactree.backend.VelocityArm` of the simulation: the Panda-like arm of the PbD cell."""
+
+    def __init__(self, name: str, rig: PandaRig) -> None:
+        self.name = name
+        self.rig = rig
+        self.velocity = np.zeros(3)
+
+    def position(self) -> np.ndarray:
+        return self.rig.tcp()
+
+    def set_velocity(self, linear: Sequence[float]) -> None:
+        v = np.asarray(linear, dtype=float)
+        if v.shape != (3,) or not np.all(np.isfinite(v)):
+            raise BackendError(f"an arm velocity is 3 finite numbers [m/s], got {v.shape}")
+        self.velocity = v
+
+    def stop(self) -> None:
+        self.velocity = np.zeros(3)
+        self.rig.hold_arm()
 
 
 class OperatorInterface:
@@ -113,7 +140,13 @@ class HandBackend:
         self.cell = cell
         self.seed = 0 if seed is None else int(seed)
         self.clock = RunClock()
-        rig = build_hand(setup.kind, self.seed)
+        self.velocity_arms: dict[str, SimVelocityArm] = {}
+        if setup.mount == "panda":
+            panda = build_panda(setup.workpiece, self.seed)
+            self.velocity_arms["panda"] = SimVelocityArm("panda", panda)
+            rig = panda.gripper
+        else:
+            rig = build_hand(setup.kind, self.seed)
         subjects = draw_subjects(setup.subjects, setup.subjects_seed)
         subject = setup.subject_for(self.seed)
         if subject >= len(subjects):
@@ -129,6 +162,8 @@ class HandBackend:
     def step(self, dt: float) -> None:
         hand = self.hands["hand"]
         hand.rig.command_velocity(hand.velocity, dt)
+        for arm in self.velocity_arms.values():
+            arm.rig.command_velocity(arm.velocity, dt)
         hand.rig.step(dt)
         self.human.live(self.clock.t, dt)
         self.clock.t += dt
@@ -139,6 +174,8 @@ class HandBackend:
     def stop_all(self) -> None:
         for hand in self.hands.values():
             hand.stop()
+        for arm in self.velocity_arms.values():
+            arm.stop()
         self.human.stop()
 
     def close(self) -> None:

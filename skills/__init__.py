@@ -21,6 +21,7 @@ BUILTIN_SKILL_MODULES = (
     "grasp_hmm_gain",
     "attach_cords",
     "follow_path",
+    "gmr_motion",
 )
 
 

@@ -28,6 +28,7 @@ __all__ = [
     "Command",
     "Clock",
     "Arm",
+    "VelocityArm",
     "FINGERTIP_DEPTH",
     "TOF_HEIGHT",
     "TAXEL_ROWS",
@@ -103,6 +104,23 @@ TAXEL_COLS = 2
 """The sensorized finger's taxels: 12 photo-reflectors in a 6×2 array (§3.3.2), as :meth:`Gripper.tactile` gives them."""
 TAXEL_PITCH = 3.55e-3
 """Distance between neighbouring taxels [m] (§3.3.2)."""
+
+
+class VelocityArm(Protocol):
+    """An arm driven in Cartesian velocity, as a learned motion drives it (the PbD cell's Panda, thesis §6.3.5). A
+    backend that has such arms lists them in ``velocity_arms``."""
+
+    name: str
+
+    def position(self) -> np.ndarray:
+        """The tool-centre point's position [m], from the joint encoders."""
+        ...
+
+    def set_velocity(self, linear: Sequence[float]) -> None:
+        """Move the tool-centre point at ``linear`` [m/s] until told otherwise, its orientation held."""
+        ...
+
+    def stop(self) -> None: ...
 
 
 class Gripper(Protocol):

@@ -210,11 +210,19 @@ class HandSetup(StrictModel):
     phase_models: list[PhaseModelSet] = []
     emg_dropouts: list[tuple[float, float]] = Field(default_factory=list, description="run-time windows [start, end] (s) "
                                                     "in which the armband's stream is out (a fault to test against)")
+    mount: Literal["fixed", "panda"] = Field("fixed", description="`fixed`: the hand on a frame with its hung object (§5.4.1); "
+                                             "`panda`: the gripper on a Panda-like arm over a table with a block (§6.3.5)")
+    workpiece: Literal["block", "thin_block"] = Field("block", description="the block on the table of a `panda` mount: the "
+                                                      "demonstrations' or the thinner one (Fig. 6.9)")
+    motion_models: dict[str, str] = Field(default_factory=dict, description="motion models learned from demonstrations "
+                                          "(`tactree teach`), by name, each a file relative to the cell file")
 
     @model_validator(mode="after")
     def _known_subject(self) -> HandSetup:
         if self.subject != "per_trial" and self.subject >= self.subjects:
             raise ValueError(f"subject {self.subject} is not one of the {self.subjects} subjects (0–{self.subjects - 1})")
+        if self.mount == "panda" and self.kind != "gripper":
+            raise ValueError("the Panda carries the parallel gripper: a `panda` mount needs kind `gripper`")
         return self
 
     def models_for(self, states: int, observation: str = "tactile") -> list[str] | None:
@@ -321,9 +329,16 @@ def _with_phase_models(cell: Cell, hand: HandSetup, path: Path, node: Located, d
             except SpecError as exc:
                 diags.items.extend(exc.diagnostics)
         resolved.append(entry.model_copy(update={"files": files}))
+    motion = {}
+    for name, file in hand.motion_models.items():
+        motion[name] = str((path.parent / file).resolve())
+        try:
+            read_hmm_file(Path(motion[name]))
+        except SpecError as exc:
+            diags.items.extend(exc.diagnostics)
     if len(diags.items) > before:
         return None
-    return cell.model_copy(update={"hand": hand.model_copy(update={"phase_models": resolved})})
+    return cell.model_copy(update={"hand": hand.model_copy(update={"phase_models": resolved, "motion_models": motion})})
 
 
 def _check_references(cell: Cell, node: Located, diags: Diagnostics) -> bool:

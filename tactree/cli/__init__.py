@@ -1,4 +1,4 @@
-"""The ``tactree`` command line: validate, render, run, bench, bench-merge, view, replay, blame, plot, skills.
+"""The ``tactree`` command line: validate, render, run, bench, bench-merge, view, replay, blame, plot, skills, teach.
 
 Exit codes: 0 success (a valid spec, a tree that ended in SUCCESS), 1 a tree
 that ended in FAILURE, 2 a user error (invalid spec, missing file, unknown
@@ -11,10 +11,10 @@ from __future__ import annotations
 import os
 import sys
 
-from tactree.cli import logs, ros, runs, specs
+from tactree.cli import logs, ros, runs, specs, teach
 from tactree.cli.common import EXIT_INTERNAL, app
 
-__all__ = ["app", "main", "logs", "ros", "runs", "specs"]
+__all__ = ["app", "main", "logs", "ros", "runs", "specs", "teach"]
 
 
 def main() -> None:
