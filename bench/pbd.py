@@ -109,8 +109,8 @@ def main() -> None:
             row[w] = {"status": r["status"], "placed_error_mm": 1000 * float(np.linalg.norm(r["block"][:2] - PLACE_AT)), **f}
         rows.append(row)
         print(json.dumps(row))
-    print(f"\n| states | demos | demo spread | block: status, placed | path RMS / max | grip carry (demos) | grip RMS | "
-          f"thin block: status, placed | grip carry | closure big → thin |")
+    print("\n| states | demos | demo spread | block: status, placed | path RMS / max | grip carry (demos) | grip RMS | "
+          "thin block: status, placed | grip carry | closure big → thin |")
     print("|---|---|---|---|---|---|---|---|---|---|")
     for r in rows:
         b, t = r["block"], r["thin_block"]

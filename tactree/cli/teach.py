@@ -25,7 +25,8 @@ def teach(
     model, a cell naming it and a spec that reproduces the task with `gmr_motion`."""
     from tactree.cell import load_cell
     from tactree.diagnostics import Diagnostics
-    from tactree.experiments.teaching import demonstration_summary, teach as run_teach, write_lesson
+    from tactree.experiments.teaching import demonstration_summary, write_lesson
+    from tactree.experiments.teaching import teach as run_teach
 
     def lesson() -> tuple:
         diags = Diagnostics()
