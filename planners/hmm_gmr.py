@@ -1,23 +1,27 @@
 """Force-aware motion from demonstrations (thesis §6.3.5): an HMM over the joint space of motion and grip, and its
-reproduction by Gaussian mixture regression weighted by the HMM's forward variable.
+reproduction by Gaussian mixture regression weighted by the task phase.
 
 A demonstration sample is y = [x_R, ẋ_R, q̇_G, f_G] (Eq. 6.13): the end effector's position [m] and velocity
 [m/s], the gripper's velocity command [closure/s, 1 = open to closed in a second] and the grip strength [V].
 Each state i has a full-covariance Gaussian over all of y (Eq. 6.14), so its covariance holds the coupling of motion
-and force. Training (:func:`train_hmm_gmr`, hmmlearn's Baum–Welch) starts from a left-to-right chain whose states
-cut every demonstration into equal spans of time, and keeps that topology (EM leaves zero transitions zero).
+and force.
 
-Reproduction (:class:`HmmGmr`) is the HMM-based GMR of Calinon et al. (2010): at each step the forward variable
+* **Alignment** (:func:`align_demonstrations`): a person's waits differ from one demonstration to the next (how long
+  the grasp took to settle), so the demonstrations are first warped in time onto the median one by dynamic time
+  warping on position and grip.
+* **Training** (:func:`train_hmm_gmr`, hmmlearn's Baum–Welch) starts from a left-to-right chain whose states cut every
+  demonstration into equal spans of time and keeps that topology (EM leaves zero transitions zero). Each state's end
+  time S_i is then read off the Viterbi path of every aligned demonstration: its mean and spread go in the file.
+* **Reproduction** (:class:`HmmGmr`): the phase is the forward variable of the chain run without observations,
+  α_t(i) = P(S_{i−1} ≤ t < S_i) with S_i Gaussian (the explicit-duration form: the HMM's own geometric durations
+  smear the phase over many states within seconds). The outputs are the HMM-weighted regression
 
-    α_t(i) ∝ [Σ_j α_{t−1}(j) a_ji] · N(y_in; μ_i^in, Σ_i^in)
+      ŷ_out = Σ_i α_t(i) [μ_i^out + Σ_i^{out,in} (Σ_i^in)⁻¹ (y_in − μ_i^in)],
 
-is conditioned on the inputs observed now (by default the position and the grip strength), and the outputs are
-
-    ŷ_out = Σ_i α_t(i) [μ_i^out + Σ_i^{out,in} (Σ_i^in)⁻¹ (y_in − μ_i^in)],
-
-ẋ_R and q̇_G among them; the grip-force reference is μ_i^{f_G} of the most likely state. The per-state conditional
-means come from the ``gmr`` package's :meth:`gmr.GMM.condition`; with its responsibilities in place of α the
-regression is plain GMR (:meth:`HmmGmr.gmr`), which the tests check against :meth:`gmr.GMM.predict`.
+  with no inputs by default (the phase alone, as the thesis conditions on it); the grip-force reference is μ_i^{f_G}
+  of the most likely state. The per-state conditional means come from the ``gmr`` package's
+  :meth:`gmr.GMM.condition`; with the GMM responsibilities in place of α the regression is plain GMR
+  (:meth:`HmmGmr.gmr`), which the tests check against :meth:`gmr.GMM.predict`.
 """
 
 from __future__ import annotations
