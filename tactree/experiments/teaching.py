@@ -19,7 +19,7 @@ import yaml
 from tactree.cell import Cell
 from tactree.diagnostics import Diagnostic, Location
 from tactree.errors import SpecError
-from tactree.experiments.demonstration import Demonstration, record_demonstration
+from tactree.experiments.demonstration import TICK, Demonstration, record_demonstration
 from tactree.hmm_file import HmmFile, write_hmm_file
 from tactree.planners.hmm_gmr import align_demonstrations, train_hmm_gmr
 from tactree.sim.operator import draw_subjects
@@ -51,10 +51,9 @@ def teach(cell: Cell, demos: int, states: int, *, target: float = 1.5, seed: int
     good = [d.samples for d in recorded if d.ok]
     if len(good) < 2:
         raise _refused(cell, "hand", f"only {len(good)} of {demos} demonstrations placed the block; a model needs two or more")
-    notes = {"target": target, "seed": seed, "recorded": demos, "aligned_length": 0}
-    aligned = align_demonstrations(good)
-    notes["aligned_length"] = len(aligned[0])
-    return Lesson(recorded, train_hmm_gmr(aligned, states, notes=notes))
+    aligned = align_demonstrations(good, rate=1 / TICK)
+    notes = {"target": target, "seed": seed, "recorded": demos, "aligned_length": len(aligned[0])}
+    return Lesson(recorded, train_hmm_gmr(aligned, states, rate=1 / TICK, notes=notes))
 
 
 def _refused(cell: Cell, key: str, message: str) -> SpecError:
@@ -83,7 +82,8 @@ def write_lesson(lesson: Lesson, cell: Cell, out: Path) -> tuple[Path, Path, Pat
 
 def demonstration_summary(demos: list[Demonstration]) -> list[str]:
     """One line per demonstration: whether it counts, its length and the grip it carried with."""
-    return [f"demonstration {k}: {'ok' if d.ok else 'dropped'} ({d.reason}), {len(d.samples) / 100:.1f} s, "
-            f"grip while carrying {d.grip_held:.2f} V" if np.isfinite(d.grip_held) else
-            f"demonstration {k}: {'ok' if d.ok else 'dropped'} ({d.reason}), {len(d.samples) / 100:.1f} s"
-            for k, d in enumerate(demos)]
+    lines = []
+    for k, d in enumerate(demos):
+        carried = f", grip while carrying {d.grip_held:.2f} V" if np.isfinite(d.grip_held) else ""
+        lines.append(f"demonstration {k}: {'ok' if d.ok else 'dropped'} ({d.reason}), {len(d.samples) * TICK:.1f} s{carried}")
+    return lines
