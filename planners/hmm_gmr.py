@@ -79,8 +79,9 @@ def left_to_right(demos: Sequence[np.ndarray], states: int) -> tuple[np.ndarray,
 
 def train_hmm_gmr(demos: Sequence[np.ndarray], states: int, *, iterations: int = 50, rate: float = 100.0,
                   notes: dict | None = None) -> HmmFile:
-    """Fit the Eq. 6.14 HMM to demonstrations (each an array of samples y, shape (T, 8), at ``rate`` Hz) by
-    Baum–Welch from :func:`left_to_right`; the result as a model file's contents."""
+    """Fit the Eq. 6.14 HMM to demonstrations (each an array of samples y, shape (T, 8), at ``rate`` Hz, aligned by
+    :func:`align_demonstrations` for a sharp phase) by Baum–Welch from :func:`left_to_right`, and read each state's end
+    time off every demonstration's Viterbi path; the result as a model file's contents."""
     demos = [np.asarray(d, dtype=float) for d in demos]
     if not demos or any(d.ndim != 2 or d.shape[1] != len(SAMPLE_FIELDS) for d in demos):
         raise ValueError(f"each demonstration is an array of samples with {len(SAMPLE_FIELDS)} features")
