@@ -185,7 +185,10 @@ class HmmGmr:
         """Mean time S_i at which state i ends, over the (aligned) demonstrations [s]."""
         self.spread = np.maximum(ends[:, 1], 1e-3)
         """Standard deviation of S_i [s]."""
-        self._kept = np.concatenate([self._in, self._out])
+        kept = np.concatenate([self._in, self._out])
+        self._joint = GMM(self.states, priors=np.full(self.states, 1 / self.states), means=self.means[:, kept],
+                          covariances=self.covars[np.ix_(range(self.states), kept, kept)])
+        """The mixture over the inputs and outputs alone, which :meth:`conditional_means` conditions."""
 
     @property
     def states(self) -> int:
@@ -207,9 +210,7 @@ class HmmGmr:
         """μ_i^out + Σ_i^{out,in} (Σ_i^in)⁻¹ (y_in − μ_i^in) for every state i, shape (states, outputs)."""
         if not len(self._in):
             return self.means[:, self._out]
-        sub = GMM(self.states, priors=np.full(self.states, 1 / self.states), means=self.means[:, self._kept],
-                  covariances=self.covars[np.ix_(range(self.states), self._kept, self._kept)])
-        return sub.condition(np.arange(len(self._in)), np.asarray(observed, dtype=float)).means
+        return self._joint.condition(np.arange(len(self._in)), np.asarray(observed, dtype=float)).means
 
     def responsibilities(self, observed: np.ndarray) -> np.ndarray:
         """The GMM responsibilities of the inputs (equal priors): N(y_in; μ_i^in, Σ_i^in), normalised."""

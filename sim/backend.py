@@ -103,6 +103,7 @@ class SimBackend(CommandLedger):
                 self.tools["taping_gun"] = TapingGun("taping_gun", parts.gun, self.scene, self.data, self._issue)
         self.cameras = {"board": DepthCamera("board", cell, self.model, self.data, self.noise, f.camera_noise)}
         self.hands: dict = {}
+        self.velocity_arms: dict = {}
         self.human = None
         self.truth = GroundTruth(self.scene, self.data)
         self._settle()

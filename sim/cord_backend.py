@@ -147,6 +147,7 @@ class CordBackend:
         self.tools: dict = {}
         self.cameras: dict = {}
         self.hands: dict = {}
+        self.velocity_arms: dict = {}
         self.human = None
 
     def force_probe(self, cords: Sequence[str], noise: float = 0.0, seed: int = 0) -> CordProbe:

@@ -264,6 +264,7 @@ class DryrunBackend(CommandLedger):
         self.tools = {"taping_gun": DryrunTool(self, "taping_gun")}
         self.cameras = {"board": DryrunCamera("board", self.cell)}
         self.hands: dict = {}
+        self.velocity_arms: dict = {}
         self.human = None
 
     def _issue(self, cmd: Command) -> Command:

@@ -30,11 +30,12 @@ MOTORS = ("under", "over")
 """The vibration motors of the band encoding: under the band, over it (§5.4.2)."""
 
 
-def checked_velocity(velocity: np.ndarray, joints: int) -> np.ndarray:
-    """``velocity`` as an array of ``joints`` finite numbers, or the :class:`~tactree.errors.BackendError` saying why not."""
+def checked_velocity(velocity: Sequence[float] | np.ndarray, joints: int, what: str = "a hand velocity") -> np.ndarray:
+    """``velocity`` as an array of ``joints`` finite numbers, or the :class:`~tactree.errors.BackendError` saying why
+    ``what`` is not one."""
     v = np.asarray(velocity, dtype=float)
     if v.shape != (joints,) or not np.all(np.isfinite(v)):
-        raise BackendError(f"a hand velocity is {joints} finite numbers, got {v.shape}")
+        raise BackendError(f"{what} is {joints} finite numbers, got {v.shape}")
     return v
 
 
@@ -83,10 +84,7 @@ class SimVelocityArm:
         return self.rig.tcp()
 
     def set_velocity(self, linear: Sequence[float]) -> None:
-        v = np.asarray(linear, dtype=float)
-        if v.shape != (3,) or not np.all(np.isfinite(v)):
-            raise BackendError(f"an arm velocity is 3 finite numbers [m/s], got {v.shape}")
-        self.velocity = v
+        self.velocity = checked_velocity(linear, 3, "an arm velocity [m/s]")
 
     def stop(self) -> None:
         self.velocity = np.zeros(3)

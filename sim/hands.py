@@ -26,7 +26,7 @@ import numpy as np
 
 from tactree.cell import GRIPPER_PAD_TAXELS, SENSED, HandKind, features_of
 
-__all__ = ["HandRig", "build_hand", "add_gripper", "GRIPPER_PAD_HEIGHT", "joint_fingers", "FINGERS", "AR10_OPEN", "AR10_CLOSED", "GRIPPER_OPEN", "GRIPPER_CLOSED",
+__all__ = ["HandRig", "build_hand", "hand_spec", "add_gripper", "GRIPPER_PAD_HEIGHT", "joint_fingers", "FINGERS", "AR10_OPEN", "AR10_CLOSED", "GRIPPER_OPEN", "GRIPPER_CLOSED",
            "SENSOR_RANGE", "FORCE_NOISE", "TAXEL_NOISE", "PAD_NORMAL", "PAD_PITCH"]
 
 AR10_OPEN, AR10_CLOSED = 7900.0, 2500.0
@@ -208,14 +208,20 @@ class HandRig:
             self.data.ctrl[self.actuators] = share * _STROKE
 
 
-def build_hand(kind: HandKind, seed: int = 0) -> HandRig:
-    """The rig of ``kind`` with its object, settled open; ``seed`` drives the sensor noise."""
+def hand_spec() -> mujoco.MjSpec:
+    """An empty model with the physics every hand rig runs on: 1 ms implicit steps, elliptic friction cones, gravity."""
     spec = mujoco.MjSpec()
     spec.compiler.degree = False
     spec.option.timestep = TIMESTEP
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
     spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
     spec.option.gravity = [0, 0, -9.81]
+    return spec
+
+
+def build_hand(kind: HandKind, seed: int = 0) -> HandRig:
+    """The rig of ``kind`` with its object, settled open; ``seed`` drives the sensor noise."""
+    spec = hand_spec()
     (_build_ar10 if kind == "ar10" else _build_gripper)(spec)
     model = spec.compile()
     data = mujoco.MjData(model)

@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 import mujoco
 import numpy as np
 
-from tactree.sim.hands import GRIPPER_PAD_HEIGHT, TIMESTEP, HandRig, add_gripper
+from tactree.sim.hands import GRIPPER_PAD_HEIGHT, HandRig, add_gripper, hand_spec
 
 __all__ = ["PandaRig", "build_panda", "PANDA_DH", "PANDA_LIMITS", "READY", "BLOCKS", "TABLE_TOP", "BLOCK_AT", "PLACE_AT"]
 
@@ -117,12 +117,7 @@ def build_panda(block: str = "block", seed: int = 0) -> PandaRig:
     drives the taxels' noise."""
     if block not in BLOCKS:
         raise ValueError(f"unknown block `{block}`; choose one of {', '.join(BLOCKS)}")
-    spec = mujoco.MjSpec()
-    spec.compiler.degree = False
-    spec.option.timestep = TIMESTEP
-    spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
-    spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
-    spec.option.gravity = [0, 0, -9.81]
+    spec = hand_spec()
     world = spec.worldbody
     world.add_geom(name="table", type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.6, 0.6, 0.02], pos=[0.4, 0, TABLE_TOP - 0.02],
                    rgba=[0.75, 0.7, 0.6, 1], friction=[0.5, 0.01, 0.001], contype=1, conaffinity=1)

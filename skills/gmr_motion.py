@@ -17,7 +17,7 @@ slips out (once gripped, the grip under a third of ``contact`` for 0.3 s while t
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, Literal
 
 import numpy as np
 from pydantic import Field
@@ -25,7 +25,7 @@ from pydantic import Field
 from tactree.errors import SpecError
 from tactree.hmm_file import read_hmm_file
 from tactree.perception.vibrotactile import grip_strength
-from tactree.planners.hmm_gmr import SAMPLE_FIELDS, HmmGmr
+from tactree.planners.hmm_gmr import HmmGmr
 from tactree.skills.base import Program, SkillBehaviour, skill
 from tactree.skills.common import SkillParams
 from tactree.topics import phase_topic
@@ -42,8 +42,8 @@ class GmrMotionParams(SkillParams):
     model: str = Field(description="the cell's motion model (`hand.motion_models`) to reproduce")
     arm: str = Field("panda", description="the velocity arm to drive")
     hand: str = Field("hand", description="the gripper to drive and read")
-    inputs: list[str] = Field(default_factory=list, description="measured features to condition the regression on besides "
-                              "the phase (of the grip `grip`; positions would make it a feedback law)")
+    inputs: list[Literal["grip"]] = Field(default_factory=list, description="measured features to condition the regression "
+                                          "on besides the phase: the grip (the rest of y is what it returns)")
     position_gain: Annotated[float, Field(ge=0, le=20, description="k_x: pull toward the reference position [1/s]")] = 2.0
     force_gain: Annotated[float, Field(ge=0, le=10, description="k_f: gripper closure rate per unit of grip error [closure/s per V]")] = 0.5
     contact: Annotated[float, Field(gt=0, description="reference grip above which the block counts as held [V]")] = 0.3
@@ -60,7 +60,7 @@ class GmrMotion(SkillBehaviour):
         backend = self.ctx.backend
         if self.params is None:
             return
-        arm = getattr(backend, "velocity_arms", {}).get(self.params.arm)
+        arm = backend.velocity_arms.get(self.params.arm)
         if arm is not None:
             arm.stop()
         if self.params.hand in backend.hands:
@@ -69,7 +69,7 @@ class GmrMotion(SkillBehaviour):
     def program(self) -> Program:
         p = self.params
         backend = self.ctx.backend
-        arms = getattr(backend, "velocity_arms", {})
+        arms = backend.velocity_arms
         if p.arm not in arms:
             self.fail(f"no velocity arm `{p.arm}` in this cell" + (f" (it has {', '.join(arms)})" if arms else " (it has none)"))
         if p.hand not in backend.hands:
@@ -86,8 +86,7 @@ class GmrMotion(SkillBehaviour):
             t = self.ctx.now() - start
             grip = grip_strength(hand.tactile()[0])
             peak = max(peak, grip)
-            measured = {"grip": grip, **dict(zip("xyz", arm.position(), strict=True))}
-            step = model.step(t, np.array([measured[n] for n in p.inputs]))
+            step = model.step(t, np.full(len(p.inputs), grip))
             ref = dict(zip(REGRESSED, step.outputs, strict=True))
             x_hat = np.array([ref["x"], ref["y"], ref["z"]])
             v_hat = np.array([ref["vx"], ref["vy"], ref["vz"]])
@@ -121,11 +120,8 @@ class GmrMotion(SkillBehaviour):
         files = {} if setup is None else setup.motion_models
         if p.model not in files:
             self.fail(f"the cell has no motion model `{p.model}`" + (f" (it has {', '.join(files)})" if files else " (it has none)"))
-        unknown = [n for n in p.inputs if n not in SAMPLE_FIELDS or n in REGRESSED]
-        if unknown:
-            self.fail(f"cannot condition on {', '.join(unknown)}: the inputs are measured features the regression does not return")
         try:
-            return HmmGmr(read_hmm_file(Path(files[p.model])), inputs=p.inputs)
+            return HmmGmr(read_hmm_file(Path(files[p.model])), inputs=p.inputs, outputs=REGRESSED)
         except (SpecError, ValueError) as exc:
             self.fail(f"motion model `{p.model}`: {exc}")
 

@@ -108,7 +108,7 @@ TAXEL_PITCH = 3.55e-3
 
 class VelocityArm(Protocol):
     """An arm driven in Cartesian velocity, as a learned motion drives it (the PbD cell's Panda, thesis §6.3.5). A
-    backend that has such arms lists them in ``velocity_arms``."""
+    backend lists its own in ``velocity_arms`` (most have none)."""
 
     name: str
 
@@ -238,6 +238,7 @@ class Backend(Protocol):
     tools: Mapping[str, Tool]
     cameras: Mapping[str, Camera]
     hands: Mapping[str, Hand]
+    velocity_arms: Mapping[str, VelocityArm]
     human: HumanInterface | None
 
     def step(self, dt: float) -> None:

@@ -124,6 +124,7 @@ class Ros2Backend(CommandLedger):
             self.tools: dict[str, Ros2Tool] = {"taping_gun": Ros2Tool(self, names[gun_arms[0]])} if gun_arms else {}
             self.cameras = {"board": Ros2Camera(self, "board")} if cell.board is not None else {}
             self.hands: dict[str, Ros2Hand] = {"hand": Ros2Hand(self, connect_timeout)} if cell.hand is not None else {}
+            self.velocity_arms: dict = {}  # the bridge serves no velocity arm: a learned motion runs on `sim` only
             self.human: Ros2Human | None = Ros2Human(self, connect_timeout) if cell.hand is not None else None
             for device in self._devices():
                 device.wait_for_server(connect_timeout)
