@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from tactree.perception.muscle_synergy import MuscleSynergy, deadband
+from tactree.perception.muscle_synergy import MuscleSynergy, calibrate, deadband
 from tactree.perception.semg import EmgChain, EmgProcessor
 
 __all__ = ["IntentDecoder", "DEADBAND"]
@@ -21,6 +21,11 @@ the user's preference and gives no values."""
 
 class IntentDecoder:
     """Online σ_db from raw sEMG blocks for a calibrated :class:`MuscleSynergy`."""
+
+    @classmethod
+    def calibrated(cls, raw: np.ndarray, cues: np.ndarray) -> IntentDecoder:
+        """The decoder of an operator's cued calibration recording (§5.4.1): raw sEMG [mV] and the cue at each sample."""
+        return cls(calibrate(EmgProcessor().process(raw), cues))
 
     def __init__(self, synergy: MuscleSynergy, *, lower: float = DEADBAND[0], upper: float = DEADBAND[1],
                  chain: EmgChain | None = None, dropout: float = 0.1) -> None:

@@ -38,10 +38,8 @@ from tactree.backend import Hand
 from tactree.cell import VELOCITY_FORCE_FEATURES
 from tactree.perception.grasp_quality import RiskTracker
 from tactree.perception.intent_decoder import IntentDecoder
-from tactree.perception.muscle_synergy import calibrate
 from tactree.perception.phase_gain import PhaseGain, ProbabilityFilter, evenly_spaced_gains
 from tactree.perception.phase_model_file import load_phase_model
-from tactree.perception.semg import EmgProcessor
 from tactree.perception.velocity_force_hmm import STATES as VELOCITY_FORCE_STATES
 from tactree.perception.velocity_force_hmm import velocity_force_gains
 from tactree.perception.vibrotactile import BandEncoding, BandHold
@@ -110,7 +108,7 @@ class GraspHmmGain(SkillBehaviour):
             if human is None:
                 self.fail("this cell has no human interface to read sEMG from")
             raw, cues = human.calibration()
-            decoder = IntentDecoder(calibrate(EmgProcessor().process(raw), cues))
+            decoder = IntentDecoder.calibrated(raw, cues)
         yield None  # the first tick's period tells the tick rate
         start = self.ctx.now()
         yield None

@@ -19,10 +19,8 @@ from pathlib import Path
 import numpy as np
 
 from tactree.perception.intent_decoder import IntentDecoder
-from tactree.perception.muscle_synergy import calibrate
 from tactree.perception.phase_gain import PhaseGain, ProbabilityFilter, evenly_spaced_gains
 from tactree.perception.phase_model_file import load_phase_model
-from tactree.perception.semg import EmgProcessor
 from tactree.perception.vibrotactile import BandEncoding, BandHold, pwm_on
 from tactree.sim.hands import GRIPPER_CLOSED, GRIPPER_OPEN
 from tactree.sim.operator import SimulatedOperator, Subject
@@ -71,7 +69,7 @@ def record_demonstration(subject: Subject, models: Sequence[Path], *, target: fl
     rng = np.random.default_rng([seed, 7])
     operator = SimulatedOperator(subject, np.random.default_rng([seed, 1]))
     raw, cues = operator.calibration()
-    decoder = IntentDecoder(calibrate(EmgProcessor().process(raw), cues))
+    decoder = IntentDecoder.calibrated(raw, cues)
     entries = [load_phase_model(Path(m), gains=3) for m in models]
     phase = PhaseGain([e.model for e in entries], evenly_spaced_gains(k_min, k_max, len(entries[0].model.startprob)),
                       alpha=ProbabilityFilter.with_cutoff(2.0, 1 / TICK).alpha)

@@ -18,10 +18,8 @@ import numpy as np
 from tactree.cell import HandKind
 from tactree.perception.grasp_quality import RiskTracker
 from tactree.perception.intent_decoder import IntentDecoder
-from tactree.perception.muscle_synergy import calibrate
 from tactree.perception.phase_gain import PhaseGain, ProbabilityFilter
 from tactree.perception.phase_hmm import PhaseModel
-from tactree.perception.semg import EmgProcessor
 from tactree.perception.vibrotactile import BandEncoding, BandHold
 from tactree.sim.hands import build_hand
 from tactree.sim.operator import SimulatedOperator, Subject
@@ -71,7 +69,7 @@ def fixed_object_trial(kind: HandKind, subject: Subject | None, target: float, *
     decoder = None
     if operator is not None:
         raw, cues = operator.calibration()
-        decoder = IntentDecoder(calibrate(EmgProcessor().process(raw), cues))
+        decoder = IntentDecoder.calibrated(raw, cues)
     phase = None
     if models is not None:
         if gains is None:

@@ -21,7 +21,7 @@ SUBJECTS = draw_subjects(10, seed=0)
 def calibrated(subject: Subject, seed: int) -> tuple[SimulatedOperator, IntentDecoder]:
     operator = SimulatedOperator(subject, np.random.default_rng(seed))
     raw, cues = operator.calibration()
-    return operator, IntentDecoder(calibrate(EmgProcessor().process(raw), cues))
+    return operator, IntentDecoder.calibrated(raw, cues)
 
 
 def test_subjects_differ_and_are_drawn_reproducibly() -> None:
