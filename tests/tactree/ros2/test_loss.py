@@ -17,9 +17,10 @@ from tests.tactree.ros2.conftest import TACTREE, fresh_domain, ros_env, serve
 
 HARNESS = TASK_SPECS / "harness_3branch.yaml"
 LOST = re.compile(r"no (/clock|answer from /\S+) for 0\.5 s")
-VERDICT_LIMIT = 1.0
+VERDICT_LIMIT = 2.0
 """Wall time [s] from the kill to the run's printed FAILURE the test allows: the 0.5 s answer timeout, the halt and the
-log's closing (bench/ros2_parity.py measures 0.50-0.52 s)."""
+log's closing (bench/ros2_parity.py measures 0.50-0.52 s on an idle machine; CI, with the suite loading both cores,
+measured 1.005 s). A run that waited on the dead bridge instead would take the 60 s of the process timeout."""
 EXIT_LIMIT = 5.0
 """Wall time [s] from the kill to the process's exit: the interpreter's teardown follows, 0.6 s unloaded."""
 
