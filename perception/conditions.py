@@ -179,6 +179,19 @@ def grip_force_below(p: GripForceBelowParams, ctx: RunContext) -> GuardResult:
     return _judge(ctx, p, q, value, p.limit, rising=True, ok_if_crossed=False)
 
 
+class GripForceAboveParams(StrictModel):
+    hand: str = Field("hand", description="hand whose grip strength is read")
+    finger: Annotated[int, Field(ge=0, description="sensorized finger of reference (0: the AR10's thumb, the gripper's left pad)")] = 0
+    limit: Annotated[float, Field(gt=0, description="least grip strength that still holds the object [N or V]")]
+    debounce: Debounce = 0.0
+    hysteresis: Annotated[float, Field(ge=0, description=HYSTERESIS)] = 0.0
+
+
+def grip_force_above(p: GripForceAboveParams, ctx: RunContext) -> GuardResult:
+    value, q = _grip(ctx, p.hand, p.finger)
+    return _judge(ctx, p, q, value, p.limit, rising=False, ok_if_crossed=False)
+
+
 class GripForceInBandParams(StrictModel):
     hand: str = Field("hand", description="hand whose grip strength is read")
     finger: Annotated[int, Field(ge=0, description="sensorized finger of reference (0: the AR10's thumb, the gripper's left pad)")] = 0
@@ -222,6 +235,8 @@ CONDITIONS = [
                   watches=_TACTILE),
     ConditionInfo("grip_force_below", GripForceBelowParams, grip_force_below,  # type: ignore[arg-type]
                   "the hand's grip strength (Eq. 5.13–5.14) is below `limit`"),
+    ConditionInfo("grip_force_above", GripForceAboveParams, grip_force_above,  # type: ignore[arg-type]
+                  "the hand's grip strength (Eq. 5.13–5.14) is above `limit`: the object is still held"),
     ConditionInfo("grip_force_in_band", GripForceInBandParams, grip_force_in_band,  # type: ignore[arg-type]
                   "the hand's grip strength has stayed within `target ± tolerance` for `hold` seconds (§5.4.2)"),
 ]

@@ -1,7 +1,8 @@
 """The ``sim`` backend of a hand cell (thesis ch. 5–6): one simulated hand with its object (:mod:`tactree.sim.hands`) and
 the simulated operator at the armband (:mod:`tactree.sim.operator`) behind the human interface. On a ``panda`` mount
 the gripper is the Panda-like arm's end effector over a table with a block (:mod:`tactree.sim.panda`), and the arm is
-the backend's one velocity arm, ``panda``.
+the backend's one velocity arm, ``panda``; on a ``wearable`` mount the AR10 is on the wearer's forearm over a table
+with objects and a wall (:mod:`tactree.sim.wearable`), the forearm its velocity arm ``wearer``.
 
 Each :meth:`HandBackend.step` moves the hand's set-points at the velocity last set, steps the physics, and lets the
 operator live through the same time: they feel the motors as they vibrate and produce the sEMG that the next
@@ -12,6 +13,7 @@ operator live through the same time: they feel the motors as they vibrate and pr
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import Protocol
 
 import numpy as np
 
@@ -21,8 +23,9 @@ from tactree.errors import BackendError
 from tactree.perception.vibrotactile import pwm_on
 from tactree.sim.hands import HandRig, build_hand
 from tactree.sim.operator import SimulatedOperator, draw_subjects
-from tactree.sim.panda import PandaRig, build_panda
+from tactree.sim.panda import build_panda
 from tactree.sim.run_clock import RunClock
+from tactree.sim.wearable import WearableTruth, build_wearable
 
 __all__ = ["HandBackend", "SimHand", "SimVelocityArm", "OperatorInterface", "MOTORS", "checked_velocity"]
 
@@ -72,10 +75,20 @@ class SimHand:
         self.rig.hold()
 
 
-class SimVelocityArm:
-    """The :class:`~tactree.backend.VelocityArm` of the simulation: the Panda-like arm of the PbD cell."""
+class _ArmRig(Protocol):
+    """What a velocity arm drives: the Panda (:class:`~tactree.sim.panda.PandaRig`) or the wearer's forearm
+    (:class:`~tactree.sim.wearable.WearableRig`)."""
 
-    def __init__(self, name: str, rig: PandaRig) -> None:
+    def tcp(self) -> np.ndarray: ...
+    def command_velocity(self, linear: np.ndarray, dt: float) -> None: ...
+    def hold_arm(self) -> None: ...
+
+
+class SimVelocityArm:
+    """The :class:`~tactree.backend.VelocityArm` of the simulation: the Panda-like arm of the PbD cell, or the
+    wearer's forearm under the AR10 of the pick-and-place cell."""
+
+    def __init__(self, name: str, rig: _ArmRig) -> None:
         self.name = name
         self.rig = rig
         self.velocity = np.zeros(3)
@@ -139,10 +152,17 @@ class HandBackend:
         self.seed = 0 if seed is None else int(seed)
         self.clock = RunClock()
         self.velocity_arms: dict[str, SimVelocityArm] = {}
+        self.truth: WearableTruth | None = None
+        """What really happened to the objects of a ``wearable`` cell (for a campaign's verdict; trees never read it)."""
         if setup.mount == "panda":
             panda = build_panda(setup.workpiece, self.seed)
             self.velocity_arms["panda"] = SimVelocityArm("panda", panda)
             rig = panda.gripper
+        elif setup.mount == "wearable":
+            wearable = build_wearable(setup, self.seed)
+            self.velocity_arms["wearer"] = SimVelocityArm("wearer", wearable)
+            self.truth = WearableTruth(wearable, None if setup.wall is None else setup.wall.x)
+            rig = wearable.hand
         else:
             rig = build_hand(setup.kind, self.seed)
         subjects = draw_subjects(setup.subjects, setup.subjects_seed)
@@ -163,6 +183,8 @@ class HandBackend:
         for arm in self.velocity_arms.values():
             arm.rig.command_velocity(arm.velocity, dt)
         hand.rig.step(dt)
+        if self.truth is not None:
+            self.truth.observe()
         self.human.live(self.clock.t, dt)
         self.clock.t += dt
 

@@ -26,7 +26,7 @@ import numpy as np
 
 from tactree.cell import GRIPPER_PAD_TAXELS, SENSED, HandKind, features_of
 
-__all__ = ["HandRig", "build_hand", "hand_spec", "add_gripper", "GRIPPER_PAD_HEIGHT", "joint_fingers", "FINGERS", "AR10_OPEN", "AR10_CLOSED", "GRIPPER_OPEN", "GRIPPER_CLOSED",
+__all__ = ["HandRig", "build_hand", "hand_spec", "add_gripper", "add_ar10", "AR10_GRASP_POINT", "GRIPPER_PAD_HEIGHT", "joint_fingers", "FINGERS", "AR10_OPEN", "AR10_CLOSED", "GRIPPER_OPEN", "GRIPPER_CLOSED",
            "SENSOR_RANGE", "FORCE_NOISE", "TAXEL_NOISE", "PAD_NORMAL", "PAD_PITCH"]
 
 AR10_OPEN, AR10_CLOSED = 7900.0, 2500.0
@@ -53,6 +53,9 @@ _AR10_KP, _AR10_KV, _AR10_TORQUE = 0.2, 0.01, 0.5
 _AR10_FRICTION = 0.006
 """Coulomb friction in each AR10 joint's transmission [N·m]."""
 _BALL_RADIUS = 0.03
+AR10_GRASP_POINT = (0.0, 0.046, _PROXIMAL + 0.03)
+"""Where the AR10's tripod closes, in the palm's frame [m]: 46 mm from each finger's axis, 30 mm past the proximal
+links (the hung ball's centre)."""
 _SUSPENSION = (400.0, 400.0, 4000.0)
 """Stiffness of the object's suspension along x, y and z [N/m]: a line swings sideways and hardly stretches."""
 _FINGERTIP_SOLREF = (0.01, 1.0)
@@ -231,13 +234,19 @@ def build_hand(kind: HandKind, seed: int = 0) -> HandRig:
 
 
 def _build_ar10(spec: mujoco.MjSpec) -> None:
-    """Index and middle on one side of the palm, the thumb opposite, all closing toward the ball between them;
-    ring and little close beside them and miss it."""
-    world = spec.worldbody
-    palm = world.add_body(name="palm", pos=[0, 0, 0])
+    """The AR10 at the origin with the ball hung where its tripod closes."""
+    add_ar10(spec, spec.worldbody)
+    _suspended(spec.worldbody, spec, "ball", list(AR10_GRASP_POINT), mujoco.mjtGeom.mjGEOM_SPHERE, [_BALL_RADIUS, 0, 0])
+
+
+def add_ar10(spec: mujoco.MjSpec, parent: mujoco.MjsBody) -> mujoco.MjsBody:
+    """The AR10's palm under ``parent``, its fingers along the palm's z: index and middle on one side, the thumb
+    opposite, all closing toward :data:`AR10_GRASP_POINT` between them; ring and little close beside them and miss
+    it. Returns the palm."""
+    palm = parent.add_body(name="palm", pos=[0, 0, 0])
     palm.add_geom(name="palm", type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.045, 0.06, 0.01], pos=[0, 0.03, -0.01],
                   rgba=[0.25, 0.25, 0.3, 1], contype=0, conaffinity=0)
-    gap = 0.046  # from each finger's axis to the ball's centre, open
+    gap = AR10_GRASP_POINT[1]
     bases = {"index": ([-0.012, 0.0, 0.0], 1.0), "middle": ([0.012, 0.0, 0.0], 1.0),
              "thumb": ([0.0, 2 * gap, 0.0], -1.0), "ring": ([0.046, 0.0, 0.0], 1.0), "little": ([-0.046, 0.0, 0.0], 1.0)}
     for finger in FINGERS["ar10"]:
@@ -263,7 +272,7 @@ def _build_ar10(spec: mujoco.MjSpec) -> None:
             act.set_to_position(kp=_AR10_KP, kv=_AR10_KV)
             act.forcelimited = mujoco.mjtLimited.mjLIMITED_TRUE
             act.forcerange = [-_AR10_TORQUE, _AR10_TORQUE]
-    _suspended(world, spec, "ball", [0, gap, _PROXIMAL + 0.03], mujoco.mjtGeom.mjGEOM_SPHERE, [_BALL_RADIUS, 0, 0])
+    return palm
 
 
 def _build_gripper(spec: mujoco.MjSpec) -> None:

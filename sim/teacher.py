@@ -15,6 +15,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from tactree.planners.minimum_jerk import minimum_jerk
+
 __all__ = ["KinestheticTeacher", "Move", "PHASES", "plan_demonstration"]
 
 PULL = 4.0
@@ -87,10 +89,8 @@ class KinestheticTeacher:
             if move.duration and t - self._t0 >= move.duration:
                 self._advance(t)
             return PULL * (self._from - tcp)
-        s = min(1.0, (t - self._t0) / move.duration)
-        where = self._from + (move.goal - self._from) * (10 * s**3 - 15 * s**4 + 6 * s**5)
-        speed = (move.goal - self._from) * (30 * s**2 - 60 * s**3 + 30 * s**4) / move.duration
-        if s >= 1.0:
+        where, speed = minimum_jerk(self._from, move.goal, move.duration, t - self._t0)
+        if t - self._t0 >= move.duration:
             self._advance(t)
         return speed + PULL * (where - tcp)
 

@@ -22,6 +22,8 @@ BUILTIN_SKILL_MODULES = (
     "attach_cords",
     "follow_path",
     "gmr_motion",
+    "reach",
+    "open_hand",
 )
 
 

@@ -30,7 +30,7 @@ from tactree.modelcheck import StrictModel, validate_located
 from tactree.source import Located, load_yaml
 from tactree.units import AngleDeg, Force, Length
 
-__all__ = ["PoseSpec", "ConnectorType", "Branch", "Holder", "Clip", "Ros2Names", "ArmMount", "WireModel", "CameraSpec", "SimSettings", "PhaseModelSet", "HandSetup",
+__all__ = ["PoseSpec", "ConnectorType", "Branch", "Holder", "Clip", "Ros2Names", "ArmMount", "WireModel", "CameraSpec", "SimSettings", "PhaseModelSet", "HandObject", "WallSpec", "HandSetup",
            "CordSpec", "Cell", "load_cell", "DEFAULT_CELL", "HandKind", "SENSED", "GRIPPER_PAD_TAXELS", "VELOCITY_FORCE_FEATURES", "features_of"]
 
 DEFAULT_CELL = Path(tactree.task_specs.__file__).resolve().parent / "cells" / "harness_3branch.yaml"
@@ -199,6 +199,26 @@ class PhaseModelSet(StrictModel):
         return VELOCITY_FORCE_FEATURES if self.observation == "velocity_force" else features_of(kind)
 
 
+class HandObject(StrictModel):
+    """A free object on the table of a ``wearable`` hand cell (thesis §5.4, the pick-and-place over a wall): its
+    shape, size and mass, where it stands and where it is to be put down. Its centre rests ``size / 2`` over the table
+    (a cylinder stands, as tall as it is wide)."""
+
+    shape: Literal["cube", "cylinder", "sphere"]
+    size: Annotated[Length, Field(gt=0.01, le=0.08, description="edge (cube) or diameter (cylinder, sphere)")]
+    mass: Annotated[float, Field(gt=0, le=1.0, description="mass [kg]")]
+    at: Annotated[list[Length], Field(min_length=2, max_length=2, description="where it stands on the table (x, y)")]
+    place: Annotated[list[Length], Field(min_length=2, max_length=2, description="where it is to be put down (x, y)")]
+
+
+class WallSpec(StrictModel):
+    """A wall across the table the hand must carry objects over (the 10 cm cardboard wall of §5.4)."""
+
+    x: Length = Field(0.0, description="where it stands along the table's x; objects start on its −x side")
+    height: Annotated[Length, Field(gt=0, le=0.3)] = 0.10
+    thickness: Annotated[Length, Field(gt=0, le=0.05)] = 0.005
+
+
 class HandSetup(StrictModel):
     """The hand of a hand cell, its operator and its trained phase models."""
 
@@ -210,12 +230,18 @@ class HandSetup(StrictModel):
     phase_models: list[PhaseModelSet] = []
     emg_dropouts: list[tuple[float, float]] = Field(default_factory=list, description="run-time windows [start, end] (s) "
                                                     "in which the armband's stream is out (a fault to test against)")
-    mount: Literal["fixed", "panda"] = Field("fixed", description="`fixed`: the hand on a frame with its hung object (§5.4.1); "
-                                             "`panda`: the gripper on a Panda-like arm over a table with a block (§6.3.5)")
+    mount: Literal["fixed", "panda", "wearable"] = Field("fixed", description="`fixed`: the hand on a frame with its hung "
+                                                         "object (§5.4.1); `panda`: the gripper on a Panda-like arm over a table "
+                                                         "with a block (§6.3.5); `wearable`: the AR10 on the wearer's forearm "
+                                                         "over a table with `objects` (§5.4)")
     workpiece: Literal["block", "thin_block"] = Field("block", description="the block on the table of a `panda` mount: the "
                                                       "demonstrations' or the thinner one (Fig. 6.9)")
     motion_models: dict[str, str] = Field(default_factory=dict, description="motion models learned from demonstrations "
                                           "(`tactree teach`), by name, each a file relative to the cell file")
+    objects: dict[str, HandObject] = Field(default_factory=dict, description="the free objects on a `wearable` mount's table")
+    wall: WallSpec | None = Field(None, description="a wall across a `wearable` mount's table")
+    home: Annotated[list[Length], Field(min_length=3, max_length=3, description="where a `wearable` mount's wearer holds the "
+                                        "hand's grasp point at rest (x, y, z)")] = [-0.45, 0.0, 0.25]
 
     @model_validator(mode="after")
     def _known_subject(self) -> HandSetup:
@@ -223,6 +249,12 @@ class HandSetup(StrictModel):
             raise ValueError(f"subject {self.subject} is not one of the {self.subjects} subjects (0–{self.subjects - 1})")
         if self.mount == "panda" and self.kind != "gripper":
             raise ValueError("the Panda carries the parallel gripper: a `panda` mount needs kind `gripper`")
+        if self.mount == "wearable" and self.kind != "ar10":
+            raise ValueError("the wearable support carries the AR10: a `wearable` mount needs kind `ar10`")
+        if self.mount == "wearable" and not self.objects:
+            raise ValueError("a `wearable` mount needs `objects` on its table")
+        if self.mount != "wearable" and (self.objects or self.wall is not None):
+            raise ValueError("`objects` and `wall` belong to a `wearable` mount")
         return self
 
     def models_for(self, states: int, observation: str = "tactile") -> list[str] | None:

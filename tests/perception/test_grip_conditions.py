@@ -1,5 +1,5 @@
-"""The grip-force guards of ch. 5 on the simulated AR10: ``grip_force_below`` and ``grip_force_in_band``, whose
-band must hold for ``hold`` seconds before it says so."""
+"""The grip-force guards of ch. 5 on the simulated AR10: ``grip_force_below``, ``grip_force_above`` (the object still
+held) and ``grip_force_in_band``, whose band must hold for ``hold`` seconds before it says so."""
 
 from __future__ import annotations
 
@@ -7,7 +7,14 @@ import numpy as np
 
 import tactree
 from tactree.context import RunContext
-from tactree.perception.conditions import GripForceBelowParams, GripForceInBandParams, grip_force_below, grip_force_in_band
+from tactree.perception.conditions import (
+    GripForceAboveParams,
+    GripForceBelowParams,
+    GripForceInBandParams,
+    grip_force_above,
+    grip_force_below,
+    grip_force_in_band,
+)
 from tactree.perception.vibrotactile import grip_strength
 from tactree.sim.hand_backend import HandBackend
 from tests.conftest import TASK_SPECS
@@ -34,6 +41,14 @@ def test_grip_force_below_reads_the_thumb() -> None:
     over = grip_force_below(GripForceBelowParams(limit=grip - 0.5), ctx)
     assert ok.ok and not over.ok
     assert abs(over.value - ok.value) < 0.1 and "grip strength" in over.message and " N" in over.message
+
+
+def test_grip_force_above_says_the_object_is_held_until_the_grip_falls_under_it() -> None:
+    backend, ctx, grip = pressed_hand()
+    held = grip_force_above(GripForceAboveParams(limit=grip - 0.5), ctx)
+    lost = grip_force_above(GripForceAboveParams(limit=grip + 0.5), ctx)
+    assert held.ok and not lost.ok
+    assert "grip strength" in lost.message and "≤" in lost.message
 
 
 def test_grip_force_in_band_holds_for_its_hold_time_first() -> None:
