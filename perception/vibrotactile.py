@@ -10,10 +10,12 @@ motors (§5.4.2), one for the distance under the tolerance band and one for the 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Protocol
 
 import numpy as np
 
-__all__ = ["PWM_PERIOD", "grip_strength", "feedback_level", "pwm_on", "BandEncoding", "BandHold"]
+__all__ = ["PWM_PERIOD", "grip_strength", "feedback_level", "pwm_on", "Feedback", "BandEncoding", "LevelEncoding", "SteadyHold",
+           "BandHold"]
 
 PWM_PERIOD = 0.5
 """Period of the vibration's PWM [s] (§5.4.1)."""
@@ -58,6 +60,43 @@ class BandEncoding:
     def inside(self, strength: float) -> bool:
         """Whether a grip strength lies in the band."""
         return abs(strength - self.target) <= self.tolerance
+
+
+class Feedback(Protocol):
+    """An encoding of the grip strength as the duty cycles of the two motors (under, over)."""
+
+    def duties(self, strength: float) -> tuple[float, float]: ...
+
+
+@dataclass(frozen=True)
+class LevelEncoding:
+    """One motor at the level ψ of Eq. 6.11 between no grip and ``full_scale`` (the recipe tasks' feedback, "duty
+    cycle proportional to the estimated grip strength", §5.4); the second motor stays silent."""
+
+    full_scale: float
+
+    def duties(self, strength: float) -> tuple[float, float]:
+        return feedback_level(strength, 0.0, self.full_scale), 0.0
+
+
+class SteadyHold:
+    """Whether a grip has held still — within ``tolerance`` of where it settled, above ``floor`` — for ``hold``
+    seconds (a grasp at a level the operator judges, §5.4: "steadily grasp each object at the level they judged
+    appropriate")."""
+
+    def __init__(self, tolerance: float, hold: float, floor: float) -> None:
+        self.tolerance, self.hold, self.floor = tolerance, hold, floor
+        self.since: float | None = None
+        self.settled = 0.0
+        """Where the grip settled (its value when the current still spell began)."""
+
+    def update(self, strength: float, now: float) -> bool:
+        """Note the grip strength at run time ``now`` [s]; whether it has now been still for ``hold``."""
+        if strength < self.floor or (self.since is not None and abs(strength - self.settled) > self.tolerance):
+            self.since = None
+        if self.since is None and strength >= self.floor:
+            self.since, self.settled = now, strength
+        return self.since is not None and now - self.since >= self.hold - 1e-9
 
 
 class BandHold:

@@ -22,6 +22,7 @@ from tactree.cell import Cell
 from tactree.errors import BackendError
 from tactree.perception.vibrotactile import pwm_on
 from tactree.sim.hands import HandRig, build_hand
+from tactree.sim.kitchen import FREE_HAND_ACTIONS, FreeHand
 from tactree.sim.operator import SimulatedOperator, draw_subjects
 from tactree.sim.panda import build_panda
 from tactree.sim.run_clock import RunClock
@@ -80,6 +81,7 @@ class _ArmRig(Protocol):
     (:class:`~tactree.sim.wearable.WearableRig`)."""
 
     def tcp(self) -> np.ndarray: ...
+    def tcp_rotation(self) -> np.ndarray: ...
     def command_velocity(self, linear: np.ndarray, dt: float) -> None: ...
     def hold_arm(self) -> None: ...
 
@@ -92,23 +94,41 @@ class SimVelocityArm:
         self.name = name
         self.rig = rig
         self.velocity = np.zeros(3)
+        self.angular = np.zeros(3)
 
     def position(self) -> np.ndarray:
         return self.rig.tcp()
 
-    def set_velocity(self, linear: Sequence[float]) -> None:
+    def rotation(self) -> np.ndarray:
+        return self.rig.tcp_rotation()
+
+    def set_velocity(self, linear: Sequence[float], angular: Sequence[float] | None = None) -> None:
         self.velocity = checked_velocity(linear, 3, "an arm velocity [m/s]")
+        turn = np.zeros(3) if angular is None else checked_velocity(angular, 3, "an arm's turning rate [rad/s]")
+        if np.any(turn) and not hasattr(self.rig, "command_rotation"):
+            raise BackendError(f"`{self.name}` keeps its tool's orientation; it does not turn")
+        self.angular = turn
 
     def stop(self) -> None:
         self.velocity = np.zeros(3)
+        self.angular = np.zeros(3)
         self.rig.hold_arm()
+
+    def apply(self, dt: float) -> None:
+        """Move the arm at its velocities for ``dt`` [s]."""
+        self.rig.command_velocity(self.velocity, dt)
+        if np.any(self.angular):
+            self.rig.command_rotation(self.angular, dt)  # type: ignore[attr-defined]
 
 
 class OperatorInterface:
     """The :class:`~tactree.backend.HumanInterface` of the simulation: a simulated operator at the armband."""
 
-    def __init__(self, operator: SimulatedOperator, dropouts: list[tuple[float, float]] | None = None) -> None:
+    def __init__(self, operator: SimulatedOperator, dropouts: list[tuple[float, float]] | None = None,
+                 free_hand: FreeHand | None = None) -> None:
         self.operator = operator
+        self.free_hand = free_hand
+        """What the operator's other hand can do to the cell's objects (a kitchen cell's; ``None``: nothing)."""
         self.dropouts = list(dropouts or [])
         """Run-time windows in which the stream is out: the operator lives on, their samples are lost."""
         self.duty = dict.fromkeys(MOTORS, 0.0)
@@ -128,8 +148,25 @@ class OperatorInterface:
         self.duty[pattern] = float(np.clip(intensity, 0.0, 1.0))
         return Command("human", "vibrate", CommandStatus.SUCCEEDED)
 
+    def instruct(self, instruction: str) -> None:
+        words = instruction.split()
+        if not words:
+            self.operator.grip_at(None)
+        elif words[0] == "grip" and len(words) == 2:
+            try:
+                self.operator.grip_at(words[1])
+            except ValueError as exc:
+                raise BackendError(str(exc)) from None
+        elif words[0] in FREE_HAND_ACTIONS and len(words) == 2:
+            if self.free_hand is None:
+                raise BackendError(f"the operator's free hand has nothing to `{words[0]}` in this cell")
+            self.free_hand.start(words[0], words[1])
+        else:
+            raise BackendError(f"the operator does not understand `{instruction}`")
+
     def stop(self) -> None:
         self.duty = dict.fromkeys(MOTORS, 0.0)
+        self.operator.grip_at(None)
 
     def live(self, t: float, dt: float) -> None:
         """Let the operator live ``dt`` seconds from ``t``, feeling the motors as they run."""
@@ -154,6 +191,7 @@ class HandBackend:
         self.velocity_arms: dict[str, SimVelocityArm] = {}
         self.truth: WearableTruth | None = None
         """What really happened to the objects of a ``wearable`` cell (for a campaign's verdict; trees never read it)."""
+        free_hand = None
         if setup.mount == "panda":
             panda = build_panda(setup.workpiece, self.seed)
             self.velocity_arms["panda"] = SimVelocityArm("panda", panda)
@@ -162,6 +200,7 @@ class HandBackend:
             wearable = build_wearable(setup, self.seed)
             self.velocity_arms["wearer"] = SimVelocityArm("wearer", wearable)
             self.truth = WearableTruth(wearable, None if setup.wall is None else setup.wall.x)
+            free_hand = wearable.free_hand
             rig = wearable.hand
         else:
             rig = build_hand(setup.kind, self.seed)
@@ -171,7 +210,7 @@ class HandBackend:
             raise BackendError(f"subject {subject} of {len(subjects)}")
         self.hands = {"hand": SimHand("hand", rig, self.clock, self.seed)}
         self.human = OperatorInterface(SimulatedOperator(subjects[subject], np.random.default_rng([self.seed, 1])),
-                                       setup.emg_dropouts)
+                                       setup.emg_dropouts, free_hand)
         self.arms: dict = {}
         self.grippers: dict = {}
         self.tools: dict = {}
@@ -181,7 +220,9 @@ class HandBackend:
         hand = self.hands["hand"]
         hand.rig.command_velocity(hand.velocity, dt)
         for arm in self.velocity_arms.values():
-            arm.rig.command_velocity(arm.velocity, dt)
+            arm.apply(dt)
+        if self.human.free_hand is not None:
+            self.human.free_hand.apply()
         hand.rig.step(dt)
         if self.truth is not None:
             self.truth.observe()

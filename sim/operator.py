@@ -4,6 +4,10 @@ with forearm sEMG. It lets HITL trees run end to end without a person. It is a m
 * **Perception.** The operator feels each motor's PWM (period 0.5 s) and judges its duty cycle as the share of
   the last period it vibrated, ``delay`` late (perception and reaction) and with Gaussian error ``duty_noise``
   drawn anew each period; a duty under ``duty_threshold`` is not felt.
+* **Levels** (the recipe tasks, §5.4 and §6.3.4). Asked for LOW, MEDIUM or HIGH, with one motor whose duty is the
+  grip over its full scale, they squeeze until the duty feels like the level to them (their own three duties, and a
+  deadband they let the grip wander in) and ease off past it: the distance to their duty takes the place of the
+  band encoding's motors in the decision below.
 * **Decision** (the two-motor band encoding of the fixed-target experiment, §5.4.2: motor 0 under the band, motor
   1 over it). Feeling the under-motor, they close; the over-motor, they open; feeling neither, they relax. The
   commanded speed grows with the duty felt, from ``min_intent`` (the least contraction that moves the hand, just
@@ -30,7 +34,10 @@ from tactree.perception.muscle_synergy import NORMALISED_SPAN
 from tactree.perception.vibrotactile import PWM_PERIOD
 from tactree.sim.semg_synth import Armband, EmgSynthesizer, draw_armband
 
-__all__ = ["Subject", "draw_subjects", "SimulatedOperator", "CALIBRATION_CUES"]
+__all__ = ["Subject", "draw_subjects", "SimulatedOperator", "CALIBRATION_CUES", "LEVELS"]
+
+LEVELS = ("LOW", "MEDIUM", "HIGH")
+"""The grip levels of the recipe tasks (§5.4, §6.3.4), named to the operator, never given as numbers."""
 
 ACTIVATION_TAU = 0.04
 """Time constant of muscle activation [s]."""
@@ -71,11 +78,17 @@ class Subject:
     """Drive of the calibration's contractions."""
     caution: float
     """Factor on the top speed after each overshoot."""
+    levels: tuple[float, float, float] = (0.25, 0.5, 0.85)
+    """The vibration duty that feels like LOW, MEDIUM and HIGH to them, on one motor whose duty is the grip (§5.4)."""
+    level_deadband: float = 0.06
+    """How far from the duty they want they let the grip be before correcting it."""
 
 
 def draw_subjects(n: int = 10, seed: int = 0) -> list[Subject]:
-    """``n`` subjects drawn from the population below, reproducibly from ``seed``."""
+    """``n`` subjects drawn from the population below, reproducibly from ``seed``. How each judges the levels LOW /
+    MEDIUM / HIGH is drawn from a stream of its own, so the other traits stay what they were without it."""
     rng = np.random.default_rng(seed)
+    judged = np.random.default_rng([seed, 5])
     subjects = []
     for i in range(n):
         subjects.append(Subject(
@@ -85,6 +98,8 @@ def draw_subjects(n: int = 10, seed: int = 0) -> list[Subject]:
             reactivity=float(rng.uniform(0.6, 1.5)), ramp=float(rng.uniform(0.3, 0.8)),
             rest=float(rng.uniform(0.02, 0.05)), cocontraction=float(rng.uniform(0.05, 0.2)),
             motor_noise=float(rng.uniform(0.05, 0.15)), calibration_effort=float(rng.uniform(0.8, 1.0)), caution=float(rng.uniform(0.5, 0.8)),
+            levels=(float(judged.uniform(0.15, 0.3)), float(judged.uniform(0.4, 0.6)), float(judged.uniform(0.75, 0.95))),
+            level_deadband=float(judged.uniform(0.04, 0.08)),
         ))
     return subjects
 
@@ -110,6 +125,9 @@ class SimulatedOperator:
         """How many times the felt side flipped."""
         self.own_intent: float | None = None
         """An intent the operator holds of their own accord, the motors ignored (σ units; ``None``: they follow the motors)."""
+        self.level: str | None = None
+        """The level they were asked to grip at (``LOW``, ``MEDIUM``, ``HIGH``), felt on the first motor; ``None``: the band
+        encoding's two motors."""
 
     def intend(self, goal: float | None) -> None:
         """Move of one's own accord: ramp the command to ``goal`` (σ units, > 0 opens), as when opening to let an object
@@ -153,12 +171,22 @@ class SimulatedOperator:
         command = smooth * s.calibration_effort * NORMALISED_SPAN
         return self._synth.samples(self._drives(command)), cues
 
+    def grip_at(self, level: str | None) -> None:
+        """Be asked to grip at ``level`` (one of :data:`LEVELS`), judged from the first motor's duty, or (``None``) go
+        back to the band encoding."""
+        if level is not None and level not in LEVELS:
+            raise ValueError(f"unknown level `{level}`; choose one of {', '.join(LEVELS)}")
+        self.level = level
+
     def _decide(self, dt: float) -> float:
         s = self.subject
         under, over = self.perceived()[:2]
         step = s.speed * dt / s.ramp
         if self.own_intent is not None:
             return float(self.command + np.clip(self.own_intent - self.command, -step, step))
+        if self.level is not None:  # one motor, its duty the grip: squeeze until it feels like the level
+            gap = s.levels[LEVELS.index(self.level)] - under
+            under, over = (gap, 0.0) if gap > s.level_deadband else ((0.0, -gap) if gap < -s.level_deadband else (0.0, 0.0))
         side = -1 if under > 0 and under >= over else (1 if over > 0 else 0)
         if side and self._side and side != self._side:
             self.overshoots += 1

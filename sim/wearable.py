@@ -9,7 +9,9 @@ table with free objects, and a cardboard wall across it.
   (:data:`~tactree.sim.hands.AR10_GRASP_POINT`).
 * **Objects** (the cell file's ``hand.objects``: shape, size, mass, where they stand and where they go). Each is a
   free body resting on the table, standing within ``_PLACEMENT_SCATTER`` of where the cell file says, the error drawn
-  from the seed (the experimenter set them down by hand). Their surface is painted plastic (friction 0.6).
+  from the seed (the experimenter set them down by hand). Their contacts with the fingertips take the rubber tips'
+  friction (0.8) unless the cell file gives the object's own. The recipe's jar, bottle and glass are
+  :mod:`tactree.sim.kitchen`'s.
 * **The wall** (``hand.wall``): a 10 cm cardboard wall across the table by default (§5.4); fingers and objects
   collide with it.
 
@@ -26,8 +28,12 @@ import numpy as np
 
 from tactree.cell import HandObject, HandSetup
 from tactree.sim.hands import AR10_GRASP_POINT, HandRig, add_ar10, hand_spec
+from tactree.sim.kitchen import FreeHand, KitchenTruth, add_deformable, add_jar, surface
 
-__all__ = ["WearableRig", "WearableTruth", "build_wearable", "SLIP_VISIBLE", "PLACED_WITHIN"]
+__all__ = ["WearableRig", "WearableTruth", "build_wearable", "SLIP_VISIBLE", "PLACED_WITHIN", "KITCHEN_SHAPES"]
+
+KITCHEN_SHAPES = ("jar", "bottle", "glass")
+"""The recipe's objects (:mod:`tactree.sim.kitchen`), whose ground truth is the kitchen's."""
 
 _TABLE_HALF = (0.6, 0.4, 0.02)
 """Half sizes of the table [m]; its top is at z = 0."""
@@ -37,7 +43,6 @@ _WELD_TIMECONST = 0.03
 """Time constant of the forearm's weld to its target [s]: a human arm's give under the hand's loads."""
 _PLACEMENT_SCATTER = 0.003
 """Standard deviation of where an object really stands around its cell-file position, per axis [m]."""
-_PLASTIC_FRICTION = 0.6
 _CARDBOARD_FRICTION = 0.5
 _IMPRATIO = 10.0
 _NOSLIP_ITERATIONS = 10
@@ -62,6 +67,11 @@ class WearableRig:
     hand: HandRig
     objects: dict[str, HandObject]
 
+    free_hand: FreeHand | None = None
+    """What the operator's other hand does to the objects (a cell with a bottle or a glass)."""
+    turned: float = 0.0
+    """How far the wearer has turned the forearm about the vertical since the start [rad]."""
+
     def __post_init__(self) -> None:
         self._target = self.model.body("wearer/target").mocapid[0]
         self._grasp = self.model.site("grasp").id
@@ -75,9 +85,30 @@ class WearableRig:
         """The grasp point and the palm's rotation in the world."""
         return self.tcp(), self.data.site_xmat[self._grasp].reshape(3, 3).copy()
 
+    def tcp_rotation(self) -> np.ndarray:
+        """The palm's orientation in the world."""
+        return self.grasp_frame()[1]
+
     def command_velocity(self, linear: np.ndarray, dt: float) -> None:
         """Lead the forearm at ``linear`` [m/s] for ``dt`` [s]; the hand follows through the weld."""
         self.data.mocap_pos[self._target] += np.asarray(linear, dtype=float) * dt
+
+    def command_rotation(self, angular: np.ndarray, dt: float) -> None:
+        """Turn the forearm at ``angular`` [rad/s, world axes] for ``dt`` [s] about the grasp point of its target."""
+        w = np.asarray(angular, dtype=float) * dt
+        turn = np.zeros(4)
+        mujoco.mju_axisAngle2Quat(turn, w / (np.linalg.norm(w) or 1.0), float(np.linalg.norm(w)))
+        quat = self.data.mocap_quat[self._target].copy()
+        rot = np.zeros(9)
+        mujoco.mju_quat2Mat(rot, quat)
+        pivot = self.data.mocap_pos[self._target] + rot.reshape(3, 3) @ np.asarray(AR10_GRASP_POINT)
+        turned = np.zeros(9)
+        mujoco.mju_quat2Mat(turned, turn)
+        self.data.mocap_pos[self._target] = pivot + turned.reshape(3, 3) @ (self.data.mocap_pos[self._target] - pivot)
+        out = np.zeros(4)
+        mujoco.mju_mulQuat(out, turn, quat)
+        self.data.mocap_quat[self._target] = out / np.linalg.norm(out)
+        self.turned += float(w[2])
 
     def hold_arm(self) -> None:
         """Stop the forearm where the hand is: its target moves to the support, so the weld's lag is not made up
@@ -106,10 +137,16 @@ class WearableTruth:
     wall_x: float | None
     tracks: dict[str, _Track] = field(init=False)
 
+    kitchen: KitchenTruth | None = field(init=False, default=None)
+
     def __post_init__(self) -> None:
         self.tracks = {n: _Track(self.rig.object_pose(n)[0]) for n in self.rig.objects}
+        if any(o.shape in KITCHEN_SHAPES for o in self.rig.objects.values()):
+            self.kitchen = KitchenTruth(self.rig.model, self.rig.data, self.rig.objects, lambda: self.rig.turned)
 
     def observe(self) -> None:
+        if self.kitchen is not None:
+            self.kitchen.observe()
         centre, rot = self.rig.grasp_frame()
         for name, track in self.tracks.items():
             pos = self.rig.object_pose(name)[0]
@@ -125,15 +162,17 @@ class WearableTruth:
     def audit(self) -> dict[str, dict[str, dict[str, object]]]:
         """Per object: whether it was lifted, how far it slid in the hand while lifted [mm], and whether it ended
         resting upright on the table within :data:`PLACED_WITHIN` of its place, past the wall."""
-        out: dict[str, dict[str, object]] = {}
+        out: dict[str, dict[str, object]] = {} if self.kitchen is None else self.kitchen.audit()
         for name, spec in self.rig.objects.items():
+            if spec.shape in KITCHEN_SHAPES:
+                continue
             track = self.tracks[name]
             pos, rot = self.rig.object_pose(name)
             resting = abs(pos[2] - track.start[2]) < 0.005
             upright = spec.shape == "sphere" or rot[2, 2] > np.cos(np.radians(20))
             near = float(np.linalg.norm(pos[:2] - np.asarray(spec.place)))
             past = self.wall_x is None or pos[0] > self.wall_x
-            out[name] = {"lifted": track.lifted, "slid_mm": round(track.slid * 1e3, 2), "slipped": track.slid >= SLIP_VISIBLE,
+            out[name] = {**out.get(name, {}), "lifted": track.lifted, "slid_mm": round(track.slid * 1e3, 2), "slipped": track.slid >= SLIP_VISIBLE,
                          "placed": bool(resting and upright and past and near <= PLACED_WITHIN), "off_place_mm": round(near * 1e3, 1)}
         return {"objects": out}
 
@@ -176,7 +215,8 @@ def build_wearable(setup: HandSetup, seed: int = 0) -> WearableRig:
     model = spec.compile()
     data = mujoco.MjData(model)
     mujoco.mj_forward(model, data)
-    rig = WearableRig(model, data, HandRig("ar10", model, data, np.random.default_rng(seed)), dict(setup.objects))
+    free = FreeHand(model, data) if any(o.shape in ("bottle", "glass") for o in setup.objects.values()) else None
+    rig = WearableRig(model, data, HandRig("ar10", model, data, np.random.default_rng(seed)), dict(setup.objects), free)
     rig.hand.step(0.3)
     return rig
 
@@ -184,10 +224,16 @@ def build_wearable(setup: HandSetup, seed: int = 0) -> WearableRig:
 def _add_object(world: mujoco.MjsBody, name: str, obj: HandObject, rng: np.random.Generator) -> None:
     half = obj.size / 2
     x, y = np.asarray(obj.at, dtype=float) + rng.normal(0.0, _PLACEMENT_SCATTER, 2)
+    if obj.shape == "jar":
+        add_jar(world, name, obj)
+        return
+    if obj.shape in ("bottle", "glass"):
+        add_deformable(world, name, obj, x, y, obj.grasp_height)
+        return
     body = world.add_body(name=f"object/{name}", pos=[x, y, half])
     body.add_freejoint(name=f"object/{name}")
     shape, size = {"cube": (mujoco.mjtGeom.mjGEOM_BOX, [half, half, half]),
                    "cylinder": (mujoco.mjtGeom.mjGEOM_CYLINDER, [half, half, 0]),
                    "sphere": (mujoco.mjtGeom.mjGEOM_SPHERE, [half, 0, 0])}[obj.shape]
-    body.add_geom(name=f"object/{name}", type=shape, size=size, mass=obj.mass, friction=[_PLASTIC_FRICTION, 0.01, 0.001],
-                  rgba=[0.85, 0.85, 0.2, 1], contype=1, conaffinity=3)
+    body.add_geom(name=f"object/{name}", type=shape, size=size, mass=obj.mass, rgba=[0.85, 0.85, 0.2, 1], contype=1, conaffinity=3,
+                  **surface(obj))

@@ -23,7 +23,9 @@ BUILTIN_SKILL_MODULES = (
     "follow_path",
     "gmr_motion",
     "reach",
+    "turn",
     "open_hand",
+    "free_hand",
 )
 
 

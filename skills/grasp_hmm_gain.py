@@ -15,6 +15,11 @@ reference finger's grip strength is fed back on the two motors of the band encod
 With ``reference_speed`` no operator is read: the constant speed reference of the gain analysis (§5.5.4) closes
 under the band and opens over it.
 
+With ``level`` (LOW, MEDIUM, HIGH) instead of a ``target``, no number reaches the operator: the level is named to
+them (:meth:`~tactree.backend.HumanInterface.instruct`), one motor vibrates at the duty ψ = grip / ``full_scale``
+(Eq. 6.11), and they judge when it feels right (the recipe tasks, §5.4 and §6.3.4); the skill succeeds once the grip
+has held still (within ± ``tolerance``) for ``hold`` seconds, reporting the grip it settled at as ``grip``.
+
 The skill succeeds once the grip has stayed in ``target ± tolerance`` for ``hold`` seconds, reporting the §5.5.1
 metrics (completion time T_c, overshoot f_os, effort M_e = ∫|σ| dt) and, where the fingertips measure 3-axis forces,
 each finger's RI_max (§5.5.5), in its message and as :attr:`metrics` (so ``tactree bench`` tabulates them; a failed
@@ -42,7 +47,7 @@ from tactree.perception.phase_gain import PhaseGain, ProbabilityFilter, evenly_s
 from tactree.perception.phase_model_file import load_phase_model
 from tactree.perception.velocity_force_hmm import STATES as VELOCITY_FORCE_STATES
 from tactree.perception.velocity_force_hmm import velocity_force_gains
-from tactree.perception.vibrotactile import BandEncoding, BandHold
+from tactree.perception.vibrotactile import BandEncoding, BandHold, LevelEncoding, SteadyHold
 from tactree.skills.base import Program, SkillBehaviour, skill
 from tactree.skills.common import SkillParams
 from tactree.skills.shared_autonomy import GraspFigures, LoopStep, SharedAutonomyLoop, reference_intent
@@ -53,6 +58,8 @@ __all__ = ["GraspHmmGain", "GraspHmmGainParams", "MODEL_RATE"]
 
 MODEL_RATE = 100.0
 """Sample rate of phase models whose file does not say [Hz]."""
+STEADY_FLOOR = 0.2
+"""In `level` mode, the least grip [N or V] that counts as a grasp held still (not the open hand at rest)."""
 
 
 class GraspHmmGainParams(SkillParams):
@@ -64,9 +71,13 @@ class GraspHmmGainParams(SkillParams):
                                         "2–4 on tactile readings, 6 on the velocity–force plane")
     k_min: Annotated[float, Field(gt=0, description="gain of the last phase (touch sensitivity, Eq. 5.6)")] = 1.0
     k_max: Annotated[float, Field(gt=0, description="gain of the first phase (closure-time matching, Eq. 5.5); the constant gain")] = 4.0
-    target: Annotated[float, Field(gt=0, description="grip strength to reach and hold [N on a force sensor, V on taxels]")]
-    tolerance: Annotated[float, Field(gt=0, description="half-width of the band")] = 0.1
-    hold: Annotated[Duration, Field(gt=0, le=60, description="how long the grip must stay in the band")] = 5.0
+    target: Annotated[float | None, Field(gt=0, description="grip strength to reach and hold [N on a force sensor, V on "
+                                          "taxels], fed back by the band encoding")] = None
+    level: Literal["LOW", "MEDIUM", "HIGH"] | None = Field(None, description="instead of a target, a level named to the "
+                                                          "operator, who judges it from one motor whose duty is the grip (§5.4)")
+    full_scale: Annotated[float, Field(gt=0, description="grip of full vibration in `level` mode, HIGH's (w_max of Eq. 6.11)")] = 3.0
+    tolerance: Annotated[float, Field(gt=0, description="half-width of the band; in `level` mode, how still the grip must be")] = 0.1
+    hold: Annotated[Duration, Field(gt=0, le=60, description="how long the grip must stay in the band (or still)")] = 5.0
     max_force: Annotated[float | None, Field(gt=0, description="grip strength that fails the skill (a crushed object)")] = None
     cutoff: Annotated[float, Field(gt=0, description="cut-off of the posteriors' first-order filter, Eq. 5.9 [Hz]")] = 2.0
     reference_speed: Annotated[float | None, Field(gt=0, le=1, description="drive with the constant speed reference of "
@@ -74,6 +85,10 @@ class GraspHmmGainParams(SkillParams):
 
     @model_validator(mode="after")
     def _consistent(self) -> GraspHmmGainParams:
+        if (self.target is None) == (self.level is None):
+            raise ValueError("give a `target` or a `level`, not both")
+        if self.level is not None and self.reference_speed is not None:
+            raise ValueError("the speed reference closes on a `target`, not on a `level`")
         if self.k_min > self.k_max:
             raise ValueError(f"k_min {self.k_min:g} is above k_max {self.k_max:g}")
         if self.observation == "velocity_force" and self.states != len(VELOCITY_FORCE_STATES):
@@ -114,12 +129,15 @@ class GraspHmmGain(SkillBehaviour):
         yield None
         period = self.ctx.now() - start
         phase = self._phase(hand, period) if p.controller == "shared_autonomy" else None
-        band = BandEncoding(p.target, p.tolerance)
+        if p.level is not None and human is not None:
+            human.instruct(f"grip {p.level}")
+        band = BandEncoding(p.target, p.tolerance) if p.target is not None else LevelEncoding(p.full_scale)
         loop = SharedAutonomyLoop(decoder, hand.synergy, hand.joint_fingers, band, phase=phase, constant_gain=p.k_max,
                                   observation=p.observation)
-        held = BandHold(band, p.hold)
-        figures = GraspFigures(p.target, hand.fingers, self.ctx.now(),
-                                None if hand.pad_normals is None else RiskTracker(hand.pad_normals, p.target - p.tolerance))
+        held = BandHold(band, p.hold) if isinstance(band, BandEncoding) else SteadyHold(p.tolerance, p.hold, STEADY_FLOOR)
+        aim = p.target if p.target is not None else p.full_scale
+        figures = GraspFigures(aim, hand.fingers, self.ctx.now(),
+                                None if hand.pad_normals is None else RiskTracker(hand.pad_normals, aim - p.tolerance))
         strength = 0.0
         while True:
             now = self.ctx.now()
@@ -127,7 +145,7 @@ class GraspHmmGain(SkillBehaviour):
             if decoder is None:
                 if human is not None:
                     human.emg()  # the operator is not read: drop what arrived rather than let it pile up
-                step = loop.tick(None, tactile, now, intent=reference_intent(band, strength, float(p.reference_speed)))
+                step = loop.tick(None, tactile, now, intent=reference_intent(band, strength, float(p.reference_speed)))  # type: ignore[arg-type]
             else:
                 step = loop.tick(human.emg(), tactile, now)
             hand.set_velocity(step.velocity)
@@ -138,15 +156,21 @@ class GraspHmmGain(SkillBehaviour):
             dropouts = None if decoder is None else decoder.dropouts
             ri = figures.update(step, tactile, now)
             self.metrics = figures.metrics(dropouts)
+            if p.level is not None:  # no target to overshoot: the grip the operator settled at, and its peak
+                self.metrics.pop("overshoot")
+                self.metrics.update({"grip": strength, "peak_grip": figures.peak})
             self._report(hand, step, ri, phase, dropouts or 0)
+            goal = f"{p.target:g} ± {p.tolerance:g}" if p.target is not None else f"{p.level} (ψ {step.duties[0]:.2f})"
             if p.max_force is not None and strength > p.max_force:
-                self.fail(f"grip strength {strength:.2f} over max_force {p.max_force:g} (target {p.target:g})")
+                self.fail(f"grip strength {strength:.2f} over max_force {p.max_force:g} (target {goal})")
             dropped = f"; sEMG out {dropouts}×" if dropouts else ""
-            self.feedback_message = (f"grip {strength:.2f} → {p.target:g} ± {p.tolerance:g}, σ_db {step.sigma_db:+.3f}, "
+            self.feedback_message = (f"grip {strength:.2f} → {goal}, σ_db {step.sigma_db:+.3f}, "
                                      f"λ {', '.join(f'{g:.2f}' for g in step.gains)}{dropped}")
             if held.update(strength, now):
                 mode = p.controller if phase is None else f"{p.controller}, {p.states} states on {p.observation}"
-                return f"held {p.target:g} ± {p.tolerance:g} for {p.hold:g} s ({mode}): {figures.summary()}{dropped}"
+                if p.target is None:
+                    return f"held {p.level} at {strength:.2f} for {p.hold:g} s ({mode}): {figures.summary(overshoot=False)}{dropped}"
+                return f"held {goal} for {p.hold:g} s ({mode}): {figures.summary()}{dropped}"
             yield None
 
     def _report(self, hand: Hand, step: LoopStep, risk: np.ndarray, phase: PhaseGain | None, dropouts: int) -> None:

@@ -88,4 +88,4 @@ class Reach(SkillBehaviour):
             self.fail(f"the cell has no object `{p.object}` (it has {have})")
         obj = setup.objects[p.object]
         x, y = obj.at if p.to == "object" else obj.place
-        return np.array([x, y, obj.size / 2 + p.height])
+        return np.array([x, y, obj.grasp_height + p.height])

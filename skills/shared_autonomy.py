@@ -8,7 +8,8 @@ phase posteriors → synergy joint velocities → tactile → grip-strength esti
   last sensorized one.
 * Command: Q̇ = Λ S_G σ_db (Eq. 5.7–5.8), in the device's units per second.
 * Feedback: the grip strength of the reference finger (the thumb, or one gripper pad: Eq. 5.13–5.14), encoded as the
-  two motors' duty cycles of the band encoding and switched by their 0.5 s PWM.
+  two motors' duty cycles of the band encoding (or the level ψ on the first motor alone, Eq. 6.11) and switched by
+  their 0.5 s PWM.
 
 It talks to no device: the caller reads the sensors, feeds them in, and applies what :meth:`tick` returns, so the
 same loop runs in the simulation, in a skill, or on a real hand.
@@ -24,7 +25,7 @@ import numpy as np
 from tactree.perception.grasp_quality import RiskTracker
 from tactree.perception.intent_decoder import IntentDecoder
 from tactree.perception.phase_gain import PhaseGain
-from tactree.perception.vibrotactile import BandEncoding, grip_strength, pwm_on
+from tactree.perception.vibrotactile import BandEncoding, Feedback, grip_strength, pwm_on
 
 __all__ = ["SharedAutonomyLoop", "LoopStep", "GraspFigures", "reference_intent"]
 
@@ -60,7 +61,7 @@ class SharedAutonomyLoop:
     gain each joint takes; ``phase`` is ``None`` for a constant gain ``constant_gain``; ``decoder`` is ``None`` when
     the intent is given at every tick."""
 
-    def __init__(self, decoder: IntentDecoder | None, synergy: np.ndarray, joint_finger: np.ndarray, feedback: BandEncoding, *,
+    def __init__(self, decoder: IntentDecoder | None, synergy: np.ndarray, joint_finger: np.ndarray, feedback: Feedback, *,
                  phase: PhaseGain | None = None, constant_gain: float = 1.0, reference_finger: int = 0,
                  observation: Literal["tactile", "velocity_force"] = "tactile") -> None:
         self.decoder = decoder
@@ -135,6 +136,8 @@ class GraspFigures:
             out["emg_dropouts"] = float(dropouts)
         return out
 
-    def summary(self) -> str:
+    def summary(self, overshoot: bool = True) -> str:
+        """T_c, f_os (unless ``overshoot`` is false: a grasp to a level has no target), M_e and RI_max as text."""
         ri = "" if self.risk is None else ", RI_max " + " / ".join(f"{f} {v:.3f}" for f, v in zip(self.fingers, self.risk.maximum, strict=True))
-        return f"T_c {self.now - self.start:.1f} s, f_os {self.overshoot:+.2f}, M_e {self.effort:.2f}{ri}"
+        f_os = f", f_os {self.overshoot:+.2f}" if overshoot else f", peak {self.peak:.2f}"
+        return f"T_c {self.now - self.start:.1f} s{f_os}, M_e {self.effort:.2f}{ri}"

@@ -116,8 +116,14 @@ class VelocityArm(Protocol):
         """The tool-centre point's position [m], from the joint encoders."""
         ...
 
-    def set_velocity(self, linear: Sequence[float]) -> None:
-        """Move the tool-centre point at ``linear`` [m/s] until told otherwise, its orientation held."""
+    def rotation(self) -> np.ndarray:
+        """The tool's orientation in the world (3 × 3)."""
+        ...
+
+    def set_velocity(self, linear: Sequence[float], angular: Sequence[float] | None = None) -> None:
+        """Move the tool-centre point at ``linear`` [m/s] and turn the tool about it at ``angular`` [rad/s, world axes]
+        until told otherwise; without ``angular`` its orientation is held. An arm that keeps its tool's orientation
+        (the Panda's gripper held pointing down) refuses a turn with a :class:`~tactree.errors.BackendError`."""
         ...
 
     def stop(self) -> None: ...
@@ -196,7 +202,14 @@ class HumanInterface(Protocol):
     def vibrate(self, pattern: str, intensity: float) -> Command:
         """Run vibration motor ``pattern`` at duty ``intensity`` ∈ [0, 1] of its 0.5 s PWM until changed."""
         ...
-    def stop(self) -> None: ...
+    def instruct(self, instruction: str) -> None:
+        """Tell the operator what to do now, in words: ``grip LOW | MEDIUM | HIGH`` (judge the level from the vibration),
+        ``unscrew_cap OBJECT`` or ``pour_into OBJECT`` (with the free hand, while the robot hand holds OBJECT), or
+        ``""`` (nothing asked)."""
+        ...
+    def stop(self) -> None:
+        """Silence the motors; nothing is asked of the operator any more."""
+        ...
 
 
 class ForceProbe(Protocol):

@@ -30,7 +30,7 @@ from tactree.modelcheck import StrictModel, validate_located
 from tactree.source import Located, load_yaml
 from tactree.units import AngleDeg, Force, Length
 
-__all__ = ["PoseSpec", "ConnectorType", "Branch", "Holder", "Clip", "Ros2Names", "ArmMount", "WireModel", "CameraSpec", "SimSettings", "PhaseModelSet", "HandObject", "WallSpec", "HandSetup",
+__all__ = ["PoseSpec", "ConnectorType", "Branch", "Holder", "Clip", "Ros2Names", "ArmMount", "WireModel", "CameraSpec", "SimSettings", "PhaseModelSet", "HandObject", "WallSpec", "HandSetup", "JAR_LID_HEIGHT", "JAR_LID_GAP",
            "CordSpec", "Cell", "load_cell", "DEFAULT_CELL", "HandKind", "SENSED", "GRIPPER_PAD_TAXELS", "VELOCITY_FORCE_FEATURES", "features_of"]
 
 DEFAULT_CELL = Path(tactree.task_specs.__file__).resolve().parent / "cells" / "harness_3branch.yaml"
@@ -199,16 +199,48 @@ class PhaseModelSet(StrictModel):
         return VELOCITY_FORCE_FEATURES if self.observation == "velocity_force" else features_of(kind)
 
 
-class HandObject(StrictModel):
-    """A free object on the table of a ``wearable`` hand cell (thesis §5.4, the pick-and-place over a wall): its
-    shape, size and mass, where it stands and where it is to be put down. Its centre rests ``size / 2`` over the table
-    (a cylinder stands, as tall as it is wide)."""
+JAR_LID_HEIGHT = 0.02
+"""Height of a jar's screw lid [m]; it sits on the jar's rim with :data:`JAR_LID_GAP` to spare."""
+JAR_LID_GAP = 0.0005
+NECK_GRASP = 0.025
+"""How far under a bottle's or glass's rim the hand grasps it [m]."""
 
-    shape: Literal["cube", "cylinder", "sphere"]
-    size: Annotated[Length, Field(gt=0.01, le=0.08, description="edge (cube) or diameter (cylinder, sphere)")]
-    mass: Annotated[float, Field(gt=0, le=1.0, description="mass [kg]")]
+
+class HandObject(StrictModel):
+    """An object on the table of a ``wearable`` hand cell: the pick-and-place's cubes, cylinders and spheres (thesis
+    §5.4), the recipe's jar, bottle and glass (§5.4, §6.3.4). Its shape, size and mass, where it stands and where it
+    is to be put down. A cylinder stands as tall as it is wide; a jar is fixed to the table and its lid is what the
+    hand grasps."""
+
+    shape: Literal["cube", "cylinder", "sphere", "jar", "bottle", "glass"]
+    size: Annotated[Length, Field(gt=0.01, le=0.08, description="edge (cube) or diameter (the others)")]
+    height: Annotated[Length | None, Field(gt=0.01, le=0.3, description="height of a jar, bottle or glass")] = None
+    mass: Annotated[float, Field(gt=0, le=1.0, description="mass [kg] (a jar's: its lid's)")]
+    friction: Annotated[float | None, Field(gt=0, le=2, description="the surface's friction, which then decides its "
+                                            "contacts (a slippery lid); default: the fingertips' rubber decides")] = None
+    crumple: Annotated[Force | None, Field(gt=0, description="a bottle's or glass's wall dents under a fingertip pressing "
+                                           "harder than this")] = None
+    thread: Annotated[float | None, Field(gt=0, le=1, description="breakaway torque of a jar's lid [N·m]")] = None
     at: Annotated[list[Length], Field(min_length=2, max_length=2, description="where it stands on the table (x, y)")]
     place: Annotated[list[Length], Field(min_length=2, max_length=2, description="where it is to be put down (x, y)")]
+
+    @model_validator(mode="after")
+    def _complete(self) -> HandObject:
+        needs = {"jar": ("height", "thread"), "bottle": ("height", "crumple"), "glass": ("height", "crumple")}.get(self.shape, ())
+        missing = [f for f in needs if getattr(self, f) is None]
+        if missing:
+            raise ValueError(f"a {self.shape} needs {' and '.join(f'`{m}`' for m in missing)}")
+        return self
+
+    @property
+    def grasp_height(self) -> float:
+        """Height over the table of where the hand grasps it at rest [m]: its centre; a jar's lid's; a bottle or a
+        glass :data:`NECK_GRASP` under its rim, where fingers reaching down over it close without sliding along it."""
+        if self.shape == "jar":
+            return float(self.height) + JAR_LID_GAP + JAR_LID_HEIGHT / 2  # type: ignore[arg-type]
+        if self.shape in ("bottle", "glass"):
+            return float(self.height) - NECK_GRASP  # type: ignore[arg-type]
+        return self.size / 2
 
 
 class WallSpec(StrictModel):

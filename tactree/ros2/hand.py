@@ -101,6 +101,12 @@ class Ros2Human:
             raise BackendError(answer.message)
         return Command("human", "vibrate", CommandStatus.SUCCEEDED)
 
+    def instruct(self, instruction: str) -> None:
+        """The bridge carries no words to the operator yet: an instruction (a level to grip at, a free-hand action)
+        fails the node that gives it."""
+        if instruction:
+            raise BackendError(f"the ros2 backend cannot tell the operator `{instruction}` (no instruction channel yet)")
+
     def stop(self) -> None:
         if self._backend.failure is None:
             for motor in MOTORS:

@@ -6,7 +6,16 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from tactree.perception.vibrotactile import PWM_PERIOD, BandEncoding, BandHold, feedback_level, grip_strength, pwm_on
+from tactree.perception.vibrotactile import (
+    PWM_PERIOD,
+    BandEncoding,
+    BandHold,
+    LevelEncoding,
+    SteadyHold,
+    feedback_level,
+    grip_strength,
+    pwm_on,
+)
 
 
 def test_grip_strength_is_the_norm_of_a_force_or_of_the_taxels() -> None:
@@ -45,3 +54,18 @@ def test_a_band_hold_needs_the_whole_hold_inside_and_restarts_on_leaving() -> No
     assert held.update(1.55, 1.0)
     assert not held.update(1.7, 1.1)  # out: the clock restarts
     assert not held.update(1.5, 1.2) and not held.update(1.5, 2.1) and held.update(1.5, 2.2)
+
+
+def test_the_level_encoding_puts_the_grip_over_its_full_scale_on_one_motor() -> None:
+    encoding = LevelEncoding(2.5)
+    assert encoding.duties(1.25) == (pytest.approx(0.5), 0.0)
+    assert encoding.duties(4.0) == (1.0, 0.0) and encoding.duties(0.0) == (0.0, 0.0)
+
+
+def test_a_steady_hold_needs_the_grip_still_and_above_its_floor_for_the_whole_hold() -> None:
+    hold = SteadyHold(tolerance=0.1, hold=1.0, floor=0.2)
+    assert not hold.update(0.1, 0.0)  # under the floor: the open hand at rest
+    assert not hold.update(1.0, 0.5) and not hold.update(1.05, 1.2)
+    assert hold.update(0.95, 1.5)  # still within 0.1 of where it settled at 0.5 s, for 1 s
+    assert not hold.update(1.3, 1.6)  # moved: a new spell starts
+    assert not hold.update(1.3, 2.5) and hold.update(1.32, 2.6)

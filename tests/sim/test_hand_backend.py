@@ -74,3 +74,32 @@ def test_a_per_trial_subject_is_the_seed_modulo_the_subjects() -> None:
     cell = tactree.load(TASK_SPECS / "hitl_ar10_fixed_object.yaml").cell
     assert cell.hand is not None and cell.hand.subject == "per_trial"
     assert [HandBackend(cell, seed=s).human.operator.subject.index for s in (0, 3, 13)] == [0, 3, 3]
+
+
+def test_the_operator_takes_a_level_and_stop_clears_it(backend: HandBackend) -> None:
+    backend.human.instruct("grip MEDIUM")
+    assert backend.human.operator.level == "MEDIUM"
+    backend.human.stop()
+    assert backend.human.operator.level is None
+    backend.human.instruct("grip HIGH")
+    backend.human.instruct("")
+    assert backend.human.operator.level is None
+
+
+@pytest.mark.parametrize(("instruction", "message"), [
+    ("grip ULTRA", "unknown level `ULTRA`"), ("dance", "does not understand `dance`"),
+    ("unscrew_cap bottle", "nothing to `unscrew_cap` in this cell")])
+def test_an_instruction_the_operator_cannot_follow_is_refused(backend: HandBackend, instruction: str, message: str) -> None:
+    with pytest.raises(BackendError, match=message):
+        backend.human.instruct(instruction)
+
+
+def test_the_free_hand_works_on_a_kitchen_cell_s_object_and_names_a_missing_one() -> None:
+    kitchen = HandBackend(tactree.load(TASK_SPECS / "recipe_ar10.yaml").cell, seed=0)
+    with pytest.raises(BackendError, match="no object `teapot`"):
+        kitchen.human.instruct("pour_into teapot")
+    kitchen.human.instruct("pour_into glass")
+    for _ in range(100):
+        kitchen.step(0.01)
+    glass = kitchen.velocity_arms["wearer"].rig.model.body("object/glass").id
+    assert kitchen.velocity_arms["wearer"].rig.data.xfrc_applied[glass, 2] < -0.5  # the poured contents' weight

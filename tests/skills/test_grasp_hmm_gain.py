@@ -136,8 +136,25 @@ def test_the_constant_speed_reference_needs_no_operator(write_spec) -> None:
     ({"observation": "velocity_force", "states": 3}, "the velocity–force HMMs have 6 states, not 3"),
     ({"states": 6}, "6 states is the velocity–force model: set observation: velocity_force"),
     ({"k_min": 5.0}, "k_min 5 is above k_max 4"),
+    ({"level": "HIGH"}, "give a `target` or a `level`, not both"),
 ])
 def test_inconsistent_params_are_refused_at_validation(write_spec, params: dict, message: str) -> None:
     spec = one_grasp(write_spec, "ar10", target=1.0, **params)
     with pytest.raises(tactree.SpecError, match=r"\.yaml:\d+:\d+: error: .*" + re.escape(message)):
         tactree.load(spec)
+
+
+def test_a_level_needs_no_target_and_refuses_the_speed_reference(write_spec) -> None:
+    spec = one_grasp(write_spec, "ar10", level="LOW", reference_speed=0.2)
+    with pytest.raises(tactree.SpecError, match=r"\.yaml:\d+:\d+: error: .*the speed reference closes on a `target`"):
+        tactree.load(spec)
+
+
+def test_an_operator_told_high_grips_harder_than_told_low(write_spec) -> None:
+    grips = {}
+    for level in ("LOW", "MEDIUM", "HIGH"):
+        result = tactree.run(one_grasp(write_spec, "ar10", level=level, full_scale=2.5), seed=3, rate=100.0)
+        assert result.status == "SUCCESS", result.failure
+        grips[level] = result.metrics["Grasp"]["grip"]
+        assert "overshoot" not in result.metrics["Grasp"]
+    assert grips["LOW"] < grips["MEDIUM"] < grips["HIGH"], grips
