@@ -10,7 +10,7 @@ no target overshoot". Per operator and object, the average success AS is the sha
 controllers are compared by a Wilcoxon signed-rank test over the operator × object pairs (and over the operators'
 means), the object categories by a Friedman test per controller (blocks: operators).
 
-    .venv/bin/python bench/pick_and_place.py [--subjects 10] [--workers 2] [--json OUT]      # ≈ 12 min on 2 cores
+    .venv/bin/python bench/pick_and_place.py [--subjects 10] [--workers 2] [--json OUT]      # ≈ 8 min on 2 cores
 """
 
 from __future__ import annotations

@@ -9,7 +9,7 @@ vibration motor.
 * ``task_specs/recipe_vf6_ar10.yaml`` with the six-state velocity–force shared autonomy: a one-way ANOVA of the grip
   over the levels (20 grips per level) and the failures (a slip, or a grip over 3.5 N).
 
-    .venv/bin/python bench/recipe.py [--subjects 10] [--workers 2] [--json OUT]      # ≈ 10 min on 2 cores
+    .venv/bin/python bench/recipe.py [--subjects 10] [--workers 2] [--json OUT]      # ≈ 3 min on 2 cores
 """
 
 from __future__ import annotations
@@ -29,7 +29,7 @@ from tactree.campaigns.run import run_campaign
 SPECS = Path(__file__).resolve().parent.parent / "task_specs"
 LEVELS = ("LOW", "MEDIUM", "HIGH")
 RECIPE = ("Grip the lid HIGH", "Grip the ball LOW", "Grip the bottle MEDIUM", "Grip the bottle HIGH", "Grip the glass LOW",
-          "Grip the glass MEDIUM")
+          "Grip the glass to deliver MEDIUM")
 """The §5.4 recipe's six grasps (their node names), in order."""
 VF6 = ("Grip the lid HIGH", "Grip the lid to carry MEDIUM", "Grip the ball LOW", "Grip the bottle MEDIUM", "Grip the bottle HIGH",
        "Grip the glass LOW")
@@ -60,7 +60,8 @@ def failures(trial) -> dict[str, str]:
     a dented glass: a re-grasp)."""
     out: dict[str, str] = {}
     if trial.status != "SUCCESS" and trial.failure is not None:
-        where = " › ".join(trial.failure.get("path", [trial.failure["node"]])).lower()
+        path = trial.failure.get("path") or trial.failure["node"]
+        where = (path if isinstance(path, str) else " › ".join(path)).lower()
         thing = next((o for o in ("ball", "bottle", "glass") if o in where), "lid")
         out[thing] = f"{trial.failure['node']}: {trial.failure['reason'][:60]}"
     truth = trial.truth.get("objects", {})
@@ -100,20 +101,22 @@ def campaign(spec: str, controller: str, plan: tuple[str, ...], args: argparse.N
     start = time.perf_counter()
     result = run_campaign(SPECS / spec, args.subjects, workers=args.workers, overrides={"controller": controller}, rate=100.0,
                           out_dir=args.out_dir / f"{Path(spec).stem}-{controller}", progress=False)
-    raw, normalised, failed, reasons = [], [], collections.Counter(), []
+    raw, normalised, failed, reasons, peaks = [], [], collections.Counter(), [], []
     for t in result.trials:
         held = grips(t, plan)
         top = max((g for _, _, g in held), default=1.0)
         subject = t.seed % 10
         raw += [(subject, lv, k, g) for lv, k, g in held]
         normalised += [(subject, lv, k, g / top) for lv, k, g in held]
+        peaks.append(max((f.get("peak_grip", 0.0) for n, f in t.metrics.items() if n.startswith("Grip ")), default=0.0))
         what = failures(t)
         failed.update(what.keys())
         reasons.append({"seed": t.seed, **what})
     clean = sum(1 for t in result.trials if not failures(t))
     print(f"{spec} {controller}: {clean}/{len(result.trials)} trials without a failure ({time.perf_counter() - start:.0f} s)", flush=True)
     return {"spec": spec, "controller": controller, "trials": len(result.trials), "clean": clean, "failures": dict(failed.most_common()),
-            "reasons": reasons, "grips": raw, "normalised": normalised}
+            "reasons": reasons, "peak_grips": [round(p, 2) for p in peaks], "over_3_5": sum(p > 3.5 for p in peaks),
+            "grips": raw, "normalised": normalised}
 
 
 def main() -> None:

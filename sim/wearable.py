@@ -38,7 +38,7 @@ KITCHEN_SHAPES = ("jar", "bottle", "glass")
 _TABLE_HALF = (0.6, 0.4, 0.02)
 """Half sizes of the table [m]; its top is at z = 0."""
 _SUPPORT_MASS = 0.3
-"""Mass of the palm and the support [kg]; gravity-compensated, it only adds inertia."""
+"""Mass of the support [kg]; gravity-compensated with the palm, it only adds inertia."""
 _WELD_TIMECONST = 0.03
 """Time constant of the forearm's weld to its target [s]: a human arm's give under the hand's loads."""
 _PLACEMENT_SCATTER = 0.003
@@ -66,7 +66,6 @@ class WearableRig:
     data: mujoco.MjData
     hand: HandRig
     objects: dict[str, HandObject]
-
     free_hand: FreeHand | None = None
     """What the operator's other hand does to the objects (a cell with a bottle or a glass)."""
     turned: float = 0.0
@@ -204,8 +203,7 @@ def build_wearable(setup: HandSetup, seed: int = 0) -> WearableRig:
                      rgba=[0.3, 0.3, 0.35, 1], contype=0, conaffinity=0)
     palm = add_ar10(spec, support)
     palm.add_site(name="grasp", pos=list(AR10_GRASP_POINT))
-    for body in (palm,):
-        body.gravcomp = 1.0
+    palm.gravcomp = 1.0
     weld = spec.add_equality(name="forearm", type=mujoco.mjtEq.mjEQ_WELD, objtype=mujoco.mjtObj.mjOBJ_BODY,
                              name1="wearer/target", name2="wearer")
     weld.data = [0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 1, 0]  # anchor, the target's pose in the support's frame (the same), torque scale 1

@@ -6,13 +6,13 @@ from typing import Annotated, Literal
 
 from pydantic import Field
 
-from tactree.backend import Arm, Gripper
+from tactree.backend import Arm, Gripper, VelocityArm
 from tactree.geometry import Pose
 from tactree.modelcheck import StrictModel
-from tactree.skills.base import Program
+from tactree.skills.base import Program, SkillBehaviour
 from tactree.units import Force, Length, Velocity
 
-__all__ = ["ArmName", "GripForce", "SkillParams", "MotionParams", "approach", "retreat", "set_gripper"]
+__all__ = ["ArmName", "GripForce", "SkillParams", "MotionParams", "VelocityArmSkill", "approach", "retreat", "set_gripper"]
 
 ArmName = Literal["left", "right"]
 """``left`` carries the gripper with the sensorized finger, ``right`` the taping gun (§3.2)."""
@@ -54,3 +54,19 @@ def set_gripper(gripper: Gripper, width: float, speed: float = 0.05, force: floa
 
 
 GripForce = Annotated[Force, Field(gt=0, le=140, description="squeeze force when closing")]
+
+
+class VelocityArmSkill(SkillBehaviour):
+    """A skill that drives one of the backend's velocity arms, named by its ``arm`` param (the wearer's forearm, the
+    Panda): it finds the arm or fails naming the ones there are, and stops it whenever it ends."""
+
+    def stop_devices(self) -> None:
+        arm = self.ctx.backend.velocity_arms.get(self.params.arm) if self.params is not None else None
+        if arm is not None:
+            arm.stop()
+
+    def velocity_arm(self) -> VelocityArm:
+        arms = self.ctx.backend.velocity_arms
+        if self.params.arm not in arms:
+            self.fail(f"no velocity arm `{self.params.arm}` in this cell" + (f" (it has {', '.join(arms)})" if arms else " (it has none)"))
+        return arms[self.params.arm]

@@ -26,8 +26,8 @@ from tactree.errors import SpecError
 from tactree.hmm_file import read_hmm_file
 from tactree.perception.vibrotactile import grip_strength
 from tactree.planners.hmm_gmr import HmmGmr
-from tactree.skills.base import Program, SkillBehaviour, skill
-from tactree.skills.common import SkillParams
+from tactree.skills.base import Program, skill
+from tactree.skills.common import SkillParams, VelocityArmSkill
 from tactree.topics import phase_topic
 
 __all__ = ["GmrMotion", "GmrMotionParams", "REGRESSED"]
@@ -52,29 +52,22 @@ class GmrMotionParams(SkillParams):
 
 @skill("gmr_motion", params=GmrMotionParams, resources={"arm": "{arm}", "hand": "{hand}"},
        summary="reproduce motion and grip force learned from demonstrations: HMM + GMR (§6.3.5)")
-class GmrMotion(SkillBehaviour):
+class GmrMotion(VelocityArmSkill):
     params: GmrMotionParams
 
     def stop_devices(self) -> None:
         """Hold the arm and the gripper where they are."""
-        backend = self.ctx.backend
-        if self.params is None:
-            return
-        arm = backend.velocity_arms.get(self.params.arm)
-        if arm is not None:
-            arm.stop()
-        if self.params.hand in backend.hands:
-            backend.hands[self.params.hand].stop()
+        super().stop_devices()
+        if self.params is not None and self.params.hand in self.ctx.backend.hands:
+            self.ctx.backend.hands[self.params.hand].stop()
 
     def program(self) -> Program:
         p = self.params
         backend = self.ctx.backend
-        arms = backend.velocity_arms
-        if p.arm not in arms:
-            self.fail(f"no velocity arm `{p.arm}` in this cell" + (f" (it has {', '.join(arms)})" if arms else " (it has none)"))
+        arm = self.velocity_arm()
         if p.hand not in backend.hands:
             self.fail(f"no hand `{p.hand}` in this cell")
-        arm, hand = arms[p.arm], backend.hands[p.hand]
+        hand = backend.hands[p.hand]
         model = self._model()
         span = float(np.max(np.abs(hand.synergy)))
         start = self.ctx.now()

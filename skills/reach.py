@@ -16,8 +16,8 @@ import numpy as np
 from pydantic import Field, model_validator
 
 from tactree.planners.minimum_jerk import duration_for_peak_speed, minimum_jerk
-from tactree.skills.base import Program, SkillBehaviour, skill
-from tactree.skills.common import SkillParams
+from tactree.skills.base import Program, skill
+from tactree.skills.common import SkillParams, VelocityArmSkill
 from tactree.units import Duration, Length, Velocity
 
 __all__ = ["Reach", "ReachParams", "PULL"]
@@ -45,19 +45,12 @@ class ReachParams(SkillParams):
 
 @skill("reach", params=ReachParams, resources={"arm": "{arm}"},
        summary="move a velocity arm (the wearer's forearm) to an object, its place or home, minimum-jerk")
-class Reach(SkillBehaviour):
+class Reach(VelocityArmSkill):
     params: ReachParams
-
-    def stop_devices(self) -> None:
-        if self.params is not None and self.params.arm in self.ctx.backend.velocity_arms:
-            self.ctx.backend.velocity_arms[self.params.arm].stop()
 
     def program(self) -> Program:
         p = self.params
-        arms = self.ctx.backend.velocity_arms
-        if p.arm not in arms:
-            self.fail(f"no velocity arm `{p.arm}` in this cell" + (f" (it has {', '.join(arms)})" if arms else " (it has none)"))
-        arm = arms[p.arm]
+        arm = self.velocity_arm()
         goal = self._goal()
         start, t0 = arm.position(), self.ctx.now()
         duration = duration_for_peak_speed(float(np.linalg.norm(goal - start)), p.speed)

@@ -15,8 +15,8 @@ import numpy as np
 from pydantic import Field
 
 from tactree.planners.minimum_jerk import duration_for_peak_speed, minimum_jerk
-from tactree.skills.base import Program, SkillBehaviour, skill
-from tactree.skills.common import SkillParams
+from tactree.skills.base import Program, skill
+from tactree.skills.common import SkillParams, VelocityArmSkill
 from tactree.skills.reach import PULL
 from tactree.units import AngleDeg, Duration
 
@@ -46,19 +46,12 @@ class TurnParams(SkillParams):
 
 @skill("turn", params=TurnParams, resources={"arm": "{arm}"},
        summary="turn a velocity arm's tool about a world axis (unscrew, tilt to pour), minimum-jerk")
-class Turn(SkillBehaviour):
+class Turn(VelocityArmSkill):
     params: TurnParams
-
-    def stop_devices(self) -> None:
-        if self.params is not None and self.params.arm in self.ctx.backend.velocity_arms:
-            self.ctx.backend.velocity_arms[self.params.arm].stop()
 
     def program(self) -> Program:
         p = self.params
-        arms = self.ctx.backend.velocity_arms
-        if p.arm not in arms:
-            self.fail(f"no velocity arm `{p.arm}` in this cell" + (f" (it has {', '.join(arms)})" if arms else " (it has none)"))
-        arm, axis = arms[p.arm], AXES[p.axis]
+        arm, axis = self.velocity_arm(), AXES[p.axis]
         here, start, t0 = arm.position(), arm.rotation(), self.ctx.now()
         duration = duration_for_peak_speed(abs(p.angle), p.speed)
         while True:

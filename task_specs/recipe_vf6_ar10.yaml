@@ -1,7 +1,7 @@
 # Experiment 2 of thesis ch. 6 (§6.3.4, Fig. 6.7): the mock recipe on the simulated wearable AR10 with the ch. 6
 # shared autonomy — one six-state grasp–release HMM per finger on the velocity–force plane. The sequence: unscrew
 # the jar's lid HIGH and carry it aside MEDIUM, put the ball in LOW, hold the bottle MEDIUM and pour it HIGH, then
-# grasp the glass LOW and let it go. The levels are felt on one motor (the maximum vibration is HIGH's, 3 N) and
+# grasp the glass LOW, lift it and let it go. The levels are felt on one motor (the maximum vibration is HIGH's, 2.5 N) and
 # judged by the operator. A trial fails if an object slips out or falls, or the grip ever passes 3.5 N (a guard on
 # the whole task). Without shared autonomy: --var controller=constant_gain. Run with --rate 100.
 tactree: 1
@@ -22,8 +22,8 @@ tree:
     - use: pour_bottle
       name: Bottle, MEDIUM then HIGH
       with: {hold: MEDIUM, pour: HIGH, controller: "${controller}", states: 6, observation: velocity_force}
-    - use: deliver_glass
+    - use: lift_glass
       name: Glass, LOW
-      with: {hold: LOW, deliver: LOW, controller: "${controller}", states: 6, observation: velocity_force}
+      with: {grip: LOW, controller: "${controller}", states: 6, observation: velocity_force}
     - {skill: reach, name: Return, to: home}
   hold: [{condition: grip_force_below, limit: 3.5}]

@@ -109,3 +109,19 @@ subtrees:
         hold: [{condition: grip_force_above, limit: "${floor}", debounce: 0.2s}]
       - {skill: open_hand, name: Let go of the glass}
       - {skill: reach, name: Up from the glass, to: place, object: glass, height: 10cm}
+
+  # Grasp the glass at `grip`, lift it a little and put it back (§6.3.4's last step).
+  lift_glass:
+    params: {grip: null, floor: 0.1, controller: shared_autonomy, states: 3, observation: tactile}
+    sequence:
+      - {skill: reach, name: Over the glass, to: object, object: glass, height: 8cm}
+      - {skill: reach, name: Round the glass, to: object, object: glass, speed: 0.15, tolerance: 2mm}
+      - use: grasp_at
+        with: {level: "${grip}", what: the glass, controller: "${controller}", states: "${states}", observation: "${observation}"}
+      - sequence:
+          - {skill: reach, name: Lift the glass, to: object, object: glass, height: 5cm, speed: 0.15}
+          - {skill: reach, name: Glass back down, to: object, object: glass, height: 5mm, speed: 0.15}
+        name: Lift the glass
+        hold: [{condition: grip_force_above, limit: "${floor}", debounce: 0.2s}]
+      - {skill: open_hand, name: Let go of the glass}
+      - {skill: reach, name: Up from the glass, to: object, object: glass, height: 10cm}
