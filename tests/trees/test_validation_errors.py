@@ -208,7 +208,7 @@ def test_unknown_condition_in_hold(write_spec: WriteSpec) -> None:
             - condition: force_belo
               limit: 20N
         """)
-    check(the_error(path, "tree.hold[0]"), path, 6, 7, "unknown condition `force_belo`", "did you mean `force_below` or `grip_force_below`?")
+    check(the_error(path, "tree.hold[0]"), path, 6, 7, "unknown condition `force_belo`", "did you mean `force_below` or `grip_force_below` or `grip_force_above`?")
 
 
 def test_unknown_planner(write_spec: WriteSpec) -> None:
