@@ -7,7 +7,8 @@ vibration motor.
   (blocks: operator × the level's first or second occurrence, 20 blocks, as the thesis's χ²(2) ≤ 40 allows) with
   Bonferroni-corrected Wilcoxon post-hoc tests, and the failures per object from the tree and the ground truth.
 * ``task_specs/recipe_vf6_ar10.yaml`` with the six-state velocity–force shared autonomy: a one-way ANOVA of the grip
-  over the levels (20 grips per level) and the failures (a slip, or a grip over 3.5 N).
+  over the levels (20 grips per level) and the failures (a slip, or a grip over 3.5 N), at the gain design's
+  k_max = 4, the constant gain, and shared autonomy at k_max = 1.5.
 
     .venv/bin/python bench/recipe.py [--subjects 10] [--workers 2] [--json OUT]      # ≈ 3 min on 2 cores
 """
@@ -34,6 +35,9 @@ RECIPE = ("Grip the lid HIGH", "Grip the ball LOW", "Grip the bottle MEDIUM", "G
 VF6 = ("Grip the lid HIGH", "Grip the lid to carry MEDIUM", "Grip the ball LOW", "Grip the bottle MEDIUM", "Grip the bottle HIGH",
        "Grip the glass LOW")
 """The §6.3.4 sequence's six grasps."""
+VF6_LOW_K_MAX = "1.5"
+"""A free-motion gain under the gain design's 4, at which the §6.3.4 sequence's first closing on the rigid lid stays
+under 3.5 N (the lever the figures name)."""
 
 
 def grips(trial, plan: tuple[str, ...]) -> list[tuple[str, int, float]]:
@@ -97,10 +101,12 @@ def friedman(rows: list[tuple[int, str, int, float]], subjects: int) -> dict:
     return out
 
 
-def campaign(spec: str, controller: str, plan: tuple[str, ...], args: argparse.Namespace) -> dict:
+def campaign(spec: str, controller: str, plan: tuple[str, ...], args: argparse.Namespace, k_max: str | None = None) -> dict:
     start = time.perf_counter()
-    result = run_campaign(SPECS / spec, args.subjects, workers=args.workers, overrides={"controller": controller}, rate=100.0,
-                          out_dir=args.out_dir / f"{Path(spec).stem}-{controller}", progress=False)
+    overrides = {"controller": controller, **({"k_max": k_max} if k_max else {})}
+    tag = "-".join(overrides.values())
+    result = run_campaign(SPECS / spec, args.subjects, workers=args.workers, overrides=overrides, rate=100.0,
+                          out_dir=args.out_dir / f"{Path(spec).stem}-{tag}", progress=False)
     raw, normalised, failed, reasons, peaks = [], [], collections.Counter(), [], []
     for t in result.trials:
         held = grips(t, plan)
@@ -113,7 +119,7 @@ def campaign(spec: str, controller: str, plan: tuple[str, ...], args: argparse.N
         failed.update(what.keys())
         reasons.append({"seed": t.seed, **what})
     clean = sum(1 for t in result.trials if not failures(t))
-    print(f"{spec} {controller}: {clean}/{len(result.trials)} trials without a failure ({time.perf_counter() - start:.0f} s)", flush=True)
+    print(f"{spec} {tag}: {clean}/{len(result.trials)} trials without a failure ({time.perf_counter() - start:.0f} s)", flush=True)
     return {"spec": spec, "controller": controller, "trials": len(result.trials), "clean": clean, "failures": dict(failed.most_common()),
             "reasons": reasons, "peak_grips": [round(p, 2) for p in peaks], "over_3_5": sum(p > 3.5 for p in peaks),
             "grips": raw, "normalised": normalised}
@@ -131,14 +137,14 @@ def main() -> None:
         r = campaign("recipe_ar10.yaml", controller, RECIPE, args)
         r["friedman"] = friedman(r["normalised"], args.subjects)
         out["recipe"][controller] = r
-    for controller in ("shared_autonomy", "constant_gain"):
-        r = campaign("recipe_vf6_ar10.yaml", controller, VF6, args)
+    for controller, k_max in (("shared_autonomy", None), ("constant_gain", None), ("shared_autonomy", VF6_LOW_K_MAX)):
+        r = campaign("recipe_vf6_ar10.yaml", controller, VF6, args, k_max)
         by_level = [[g for _, lv, _, g in r["grips"] if lv == level] for level in LEVELS]
         if all(len(v) >= 2 for v in by_level):
             test = stats.f_oneway(*by_level)
             r["anova"] = {"F": float(test.statistic), "df": [2, sum(map(len, by_level)) - 3], "p": float(test.pvalue),
                           "means": dict(zip(LEVELS, [round(float(np.mean(v)), 3) for v in by_level], strict=True))}
-        out["vf6"][controller] = r
+        out["vf6"][controller if k_max is None else f"{controller}, k_max {k_max}"] = r
     print(json.dumps({k: {c: {x: y for x, y in v.items() if x not in ("grips", "normalised")} for c, v in d.items()}
                       for k, d in out.items()}, indent=2))
     if args.json:

@@ -10,20 +10,21 @@ cell: cells/ar10_kitchen.yaml
 include: [lib/recipe_ops.yaml]
 vars:
   controller: shared_autonomy
+  k_max: 4             # the free-motion (and constant) gain of bench/gain_design.py
 
 tree:
   sequence:
     - use: open_jar
       name: Jar lid, HIGH then MEDIUM
-      with: {grip: HIGH, carry: MEDIUM, controller: "${controller}", states: 6, observation: velocity_force}
+      with: {grip: HIGH, carry: MEDIUM, controller: "${controller}", states: 6, observation: velocity_force, k_max: "${k_max}"}
     - use: ball_into_jar
       name: Ball, LOW
-      with: {grip: LOW, controller: "${controller}", states: 6, observation: velocity_force}
+      with: {grip: LOW, controller: "${controller}", states: 6, observation: velocity_force, k_max: "${k_max}"}
     - use: pour_bottle
       name: Bottle, MEDIUM then HIGH
-      with: {hold: MEDIUM, pour: HIGH, controller: "${controller}", states: 6, observation: velocity_force}
+      with: {hold: MEDIUM, pour: HIGH, controller: "${controller}", states: 6, observation: velocity_force, k_max: "${k_max}"}
     - use: lift_glass
       name: Glass, LOW
-      with: {grip: LOW, controller: "${controller}", states: 6, observation: velocity_force}
+      with: {grip: LOW, controller: "${controller}", states: 6, observation: velocity_force, k_max: "${k_max}"}
     - {skill: reach, name: Return, to: home}
   hold: [{condition: grip_force_below, limit: 3.5}]
