@@ -191,7 +191,7 @@ class HandBackend:
         self.velocity_arms: dict[str, SimVelocityArm] = {}
         self.truth: WearableTruth | None = None
         """What really happened to the objects of a ``wearable`` cell (for a campaign's verdict; trees never read it)."""
-        free_hand = None
+        free_hand, self.kitchen = None, None
         if setup.mount == "panda":
             panda = build_panda(setup.workpiece, self.seed)
             self.velocity_arms["panda"] = SimVelocityArm("panda", panda)
@@ -200,7 +200,7 @@ class HandBackend:
             wearable = build_wearable(setup, self.seed)
             self.velocity_arms["wearer"] = SimVelocityArm("wearer", wearable)
             self.truth = WearableTruth(wearable, None if setup.wall is None else setup.wall.x)
-            free_hand = wearable.free_hand
+            free_hand, self.kitchen = wearable.free_hand, wearable.kitchen
             rig = wearable.hand
         else:
             rig = build_hand(setup.kind, self.seed)
@@ -224,6 +224,8 @@ class HandBackend:
         if self.human.free_hand is not None:
             self.human.free_hand.apply()
         hand.rig.step(dt)
+        if self.kitchen is not None:
+            self.kitchen.update()
         if self.truth is not None:
             self.truth.observe()
         self.human.live(self.clock.t, dt)

@@ -8,7 +8,7 @@ a jar whose slippery lid unscrews, a small light ball, a deformable bottle to po
 * **Deformable bottle and glass** (``shape: bottle | glass``): a thin-walled plastic body standing free, with a dent
   panel on each side where the tripod holds it: elastic, then perfectly plastic. A panel gives inward like a spring
   that reaches ``crumple`` newtons at :data:`YIELD_DEFLECTION`; pressed further, the wall yields (the spring's rest
-  moves in with it, :meth:`KitchenTruth.observe`) and keeps the dent. A dent kept deeper than :data:`CRUMPLED` is a
+  moves in with it, :meth:`KitchenState.update`) and keeps the dent. A dent kept deeper than :data:`CRUMPLED` is a
   crumpled bottle or a glass to re-grasp.
 * **Pouring** is a tracked fill level, not particles: a container tilted past :data:`POUR_TILT` pours at a rate that
   grows with the tilt, into the jar if its mouth is over the jar's opening, else onto the table. The bottle's mass
@@ -16,8 +16,9 @@ a jar whose slippery lid unscrews, a small light ball, a deformable bottle to po
 * **The operator's free hand** (:class:`FreeHand`): unscrewing the bottle's cap turns the bottle against the grip
   with the cap's breakaway torque; pouring the jar into the held glass loads it with the contents' weight.
 
-:class:`KitchenTruth` keeps the ground truth: lid opened or slid round, ball in the jar, dents, turns in the hand,
-what was poured where. For the campaign's verdict only; trees never read it.
+:class:`KitchenState` advances what MuJoCo has no element for (the thread, the dents, the fill) and keeps the ground
+truth: lid opened or slid round, ball in the jar, dents, what was poured where. The truth is for the campaign's
+verdict only; trees never read it.
 """
 
 from __future__ import annotations
@@ -31,7 +32,7 @@ import numpy as np
 from tactree.cell import JAR_LID_HEIGHT, HandObject
 from tactree.errors import BackendError
 
-__all__ = ["add_jar", "add_deformable", "FreeHand", "KitchenTruth", "CRUMPLED", "POUR_TILT", "LID_TURN",
+__all__ = ["add_jar", "add_deformable", "FreeHand", "KitchenState", "CRUMPLED", "POUR_TILT", "LID_TURN",
            "CAP_TORQUE", "POURED_MASS", "FREE_HAND_ACTIONS", "UNSCREW_TIME", "YIELD_DEFLECTION"]
 
 JAR_WALL = 0.003
@@ -162,8 +163,9 @@ class _Container:
 
 
 @dataclass
-class KitchenTruth:
-    """What really happened to the recipe's objects, followed every tick (:meth:`observe`)."""
+class KitchenState:
+    """What MuJoCo has no element for, advanced every tick (:meth:`update`): the lid's thread letting go, a wall
+    keeping its dent, the bottle's fill level. And the ground truth read from it and the bodies (:meth:`audit`)."""
 
     model: mujoco.MjModel
     data: mujoco.MjData
@@ -172,9 +174,7 @@ class KitchenTruth:
     """The forearm's turn about the vertical since the start [rad] (the wearer's twist)."""
     containers: dict[str, _Container] = field(init=False)
     _last: float = field(init=False, default=0.0)
-    _lid_start: dict[str, tuple[float, float]] = field(init=False, default_factory=dict)
     _lid_slip: dict[str, float] = field(init=False, default_factory=dict)
-    _axis_start: dict[str, float] = field(init=False, default_factory=dict)
 
     def __post_init__(self) -> None:
         self.containers = {n: _Container(1.0) for n, o in self.objects.items() if o.shape == "bottle"}
@@ -186,7 +186,7 @@ class KitchenTruth:
     def _lid_angle(self, name: str) -> float:
         return float(self.data.joint(f"object/{name}/turn").qpos[0])
 
-    def observe(self) -> None:
+    def update(self) -> None:
         t = float(self.data.time)
         dt, self._last = t - self._last, t
         for name, obj in self.objects.items():

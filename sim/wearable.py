@@ -28,7 +28,7 @@ import numpy as np
 
 from tactree.cell import HandObject, HandSetup
 from tactree.sim.hands import AR10_GRASP_POINT, HandRig, add_ar10, hand_spec
-from tactree.sim.kitchen import FreeHand, KitchenTruth, add_deformable, add_jar, surface
+from tactree.sim.kitchen import FreeHand, KitchenState, add_deformable, add_jar, surface
 
 __all__ = ["WearableRig", "WearableTruth", "build_wearable", "SLIP_VISIBLE", "PLACED_WITHIN", "KITCHEN_SHAPES"]
 
@@ -68,6 +68,8 @@ class WearableRig:
     objects: dict[str, HandObject]
     free_hand: FreeHand | None = None
     """What the operator's other hand does to the objects (a cell with a bottle or a glass)."""
+    kitchen: KitchenState | None = None
+    """The recipe objects' own state (a cell with a jar, bottle or glass): :meth:`KitchenState.update` after each step."""
     turned: float = 0.0
     """How far the wearer has turned the forearm about the vertical since the start [rad]."""
 
@@ -136,16 +138,10 @@ class WearableTruth:
     wall_x: float | None
     tracks: dict[str, _Track] = field(init=False)
 
-    kitchen: KitchenTruth | None = field(init=False, default=None)
-
     def __post_init__(self) -> None:
         self.tracks = {n: _Track(self.rig.object_pose(n)[0]) for n in self.rig.objects}
-        if any(o.shape in KITCHEN_SHAPES for o in self.rig.objects.values()):
-            self.kitchen = KitchenTruth(self.rig.model, self.rig.data, self.rig.objects, lambda: self.rig.turned)
 
     def observe(self) -> None:
-        if self.kitchen is not None:
-            self.kitchen.observe()
         centre, rot = self.rig.grasp_frame()
         for name, track in self.tracks.items():
             pos = self.rig.object_pose(name)[0]
@@ -161,7 +157,7 @@ class WearableTruth:
     def audit(self) -> dict[str, dict[str, dict[str, object]]]:
         """Per object: whether it was lifted, how far it slid in the hand while lifted [mm], and whether it ended
         resting upright on the table within :data:`PLACED_WITHIN` of its place, past the wall."""
-        out: dict[str, dict[str, object]] = {} if self.kitchen is None else self.kitchen.audit()
+        out: dict[str, dict[str, object]] = {} if self.rig.kitchen is None else self.rig.kitchen.audit()
         for name, spec in self.rig.objects.items():
             if spec.shape in KITCHEN_SHAPES:
                 continue
@@ -215,6 +211,8 @@ def build_wearable(setup: HandSetup, seed: int = 0) -> WearableRig:
     mujoco.mj_forward(model, data)
     free = FreeHand(model, data) if any(o.shape in ("bottle", "glass") for o in setup.objects.values()) else None
     rig = WearableRig(model, data, HandRig("ar10", model, data, np.random.default_rng(seed)), dict(setup.objects), free)
+    if any(o.shape in KITCHEN_SHAPES for o in setup.objects.values()):
+        rig.kitchen = KitchenState(model, data, rig.objects, lambda: rig.turned)
     rig.hand.step(0.3)
     return rig
 

@@ -86,7 +86,7 @@ class GraspHmmGainParams(SkillParams):
     @model_validator(mode="after")
     def _consistent(self) -> GraspHmmGainParams:
         if (self.target is None) == (self.level is None):
-            raise ValueError("give a `target` or a `level`, not both")
+            raise ValueError("give exactly one of `target` and `level`")
         if self.level is not None and self.reference_speed is not None:
             raise ValueError("the speed reference closes on a `target`, not on a `level`")
         if self.k_min > self.k_max:
@@ -145,7 +145,8 @@ class GraspHmmGain(SkillBehaviour):
             if decoder is None:
                 if human is not None:
                     human.emg()  # the operator is not read: drop what arrived rather than let it pile up
-                step = loop.tick(None, tactile, now, intent=reference_intent(band, strength, float(p.reference_speed)))  # type: ignore[arg-type]
+                assert isinstance(band, BandEncoding)  # the validator ties the speed reference to a target
+                step = loop.tick(None, tactile, now, intent=reference_intent(band, strength, float(p.reference_speed)))
             else:
                 step = loop.tick(human.emg(), tactile, now)
             hand.set_velocity(step.velocity)
@@ -178,7 +179,8 @@ class GraspHmmGain(SkillBehaviour):
         p = self.params
         gains = np.broadcast_to(step.gains, (len(hand.fingers),))
         self.ctx.memory.report(grasp_topic(hand.name), "tactree_msgs/GraspLoop", hand.name, {
-            "target": p.target, "tolerance": p.tolerance, "strength": step.strength, "sigma": step.sigma, "sigma_db": step.sigma_db,
+            "target": float("nan") if p.target is None else p.target,  # a level has no number
+            "tolerance": p.tolerance, "strength": step.strength, "sigma": step.sigma, "sigma_db": step.sigma_db,
             "duty_under": step.duties[0], "duty_over": step.duties[1], "fingers": list(hand.fingers),
             "gains": [float(g) for g in gains], "risk": [float(r) for r in risk], "dropouts": dropouts})
         if phase is None or phase.smoothing.value is None:

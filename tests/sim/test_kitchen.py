@@ -29,6 +29,7 @@ def step(rig: WearableRig, truth: WearableTruth, seconds: float) -> None:
         if rig.free_hand is not None:
             rig.free_hand.apply()
         rig.hand.step(DT)
+        rig.kitchen.update()  # type: ignore[union-attr]
         truth.observe()
 
 
@@ -89,7 +90,7 @@ def squeeze(force: float) -> float:
         step(rig, truth, DT)
     rig.data.xfrc_applied[:] = 0
     step(rig, truth, 0.5)
-    return truth.kitchen.dent("bottle")  # type: ignore[union-attr]
+    return rig.kitchen.dent("bottle")  # type: ignore[union-attr]
 
 
 def test_the_bottle_crumples_above_its_force_and_not_below() -> None:

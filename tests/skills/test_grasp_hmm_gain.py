@@ -136,7 +136,7 @@ def test_the_constant_speed_reference_needs_no_operator(write_spec) -> None:
     ({"observation": "velocity_force", "states": 3}, "the velocity–force HMMs have 6 states, not 3"),
     ({"states": 6}, "6 states is the velocity–force model: set observation: velocity_force"),
     ({"k_min": 5.0}, "k_min 5 is above k_max 4"),
-    ({"level": "HIGH"}, "give a `target` or a `level`, not both"),
+    ({"level": "HIGH"}, "give exactly one of `target` and `level`"),
 ])
 def test_inconsistent_params_are_refused_at_validation(write_spec, params: dict, message: str) -> None:
     spec = one_grasp(write_spec, "ar10", target=1.0, **params)
