@@ -175,10 +175,14 @@ class KitchenState:
     containers: dict[str, _Container] = field(init=False)
     _last: float = field(init=False, default=0.0)
     _lid_slip: dict[str, float] = field(init=False, default_factory=dict)
+    _freed: set[str] = field(init=False, default_factory=set)
+    """The lids whose thread has let go."""
+    _jar: HandObject | None = field(init=False, default=None)
 
     def __post_init__(self) -> None:
         self.containers = {n: _Container(1.0) for n, o in self.objects.items() if o.shape == "bottle"}
         self._last = float(self.data.time)
+        self._jar = next((o for o in self.objects.values() if o.shape == "jar"), None)
         for name, obj in self.objects.items():
             if obj.shape == "jar":
                 self._lid_slip[name] = 0.0
@@ -202,7 +206,8 @@ class KitchenState:
         sliding round the lid)."""
         angle, turn = self._lid_angle(name), float(self.forearm_turn())
         self._lid_slip[name] = max(self._lid_slip[name], abs(turn) - abs(angle))
-        if angle >= LID_TURN - 1e-3:
+        if angle >= LID_TURN - 1e-3 and name not in self._freed:
+            self._freed.add(name)
             for axis in "xyz":
                 self.model.dof_frictionloss[self.model.joint(f"object/{name}/{axis}").dofadr[0]] = 0.0
             self.model.dof_frictionloss[self.model.joint(f"object/{name}/turn").dofadr[0]] = 0.0
@@ -226,9 +231,9 @@ class KitchenState:
         amount = min(c.fill, _POUR_RATE * (tilt - POUR_TILT) / (np.pi / 2 - POUR_TILT) * dt)
         c.fill -= amount
         mouth = body.xpos + axis * float(obj.height) / 2  # type: ignore[arg-type]
-        jar = next(((n, o) for n, o in self.objects.items() if o.shape == "jar"), None)
-        into = (jar is not None and np.linalg.norm(mouth[:2] - np.asarray(jar[1].at)) < jar[1].size / 2 - _LID_OVERHANG - JAR_WALL
-                and mouth[2] > jar[1].height)
+        jar = self._jar
+        into = (jar is not None and np.linalg.norm(mouth[:2] - np.asarray(jar.at)) < jar.size / 2 - _LID_OVERHANG - JAR_WALL
+                and mouth[2] > jar.height)
         if into:
             c.poured += amount
         else:
@@ -253,9 +258,9 @@ class KitchenState:
                     entry.update({"poured": round(c.poured, 3), "spilled": round(c.spilled, 3)})
                 out[name] = entry
             elif obj.shape == "sphere":
-                jar = next(((n, o) for n, o in self.objects.items() if o.shape == "jar"), None)
+                jar = self._jar
                 pos = self.data.body(f"object/{name}").xpos
                 if jar is not None:
-                    inside = np.linalg.norm(pos[:2] - np.asarray(jar[1].at)) < jar[1].size / 2 - _LID_OVERHANG and pos[2] < jar[1].height
+                    inside = np.linalg.norm(pos[:2] - np.asarray(jar.at)) < jar.size / 2 - _LID_OVERHANG and pos[2] < jar.height
                     out[name] = {"in_jar": bool(inside)}
         return out

@@ -139,7 +139,7 @@ class WearableTruth:
     tracks: dict[str, _Track] = field(init=False)
 
     def __post_init__(self) -> None:
-        self.tracks = {n: _Track(self.rig.object_pose(n)[0]) for n in self.rig.objects}
+        self.tracks = {n: _Track(self.rig.object_pose(n)[0]) for n, o in self.rig.objects.items() if o.shape not in KITCHEN_SHAPES}
 
     def observe(self) -> None:
         centre, rot = self.rig.grasp_frame()
@@ -158,10 +158,8 @@ class WearableTruth:
         """Per object: whether it was lifted, how far it slid in the hand while lifted [mm], and whether it ended
         resting upright on the table within :data:`PLACED_WITHIN` of its place, past the wall."""
         out: dict[str, dict[str, object]] = {} if self.rig.kitchen is None else self.rig.kitchen.audit()
-        for name, spec in self.rig.objects.items():
-            if spec.shape in KITCHEN_SHAPES:
-                continue
-            track = self.tracks[name]
+        for name, track in self.tracks.items():
+            spec = self.rig.objects[name]
             pos, rot = self.rig.object_pose(name)
             resting = abs(pos[2] - track.start[2]) < 0.005
             upright = spec.shape == "sphere" or rot[2, 2] > np.cos(np.radians(20))
