@@ -16,7 +16,8 @@ __all__ = ["register"]
 
 def register(registry: Registry) -> None:
     """Add the built-in planners to ``registry``."""
-    from tactree.planners import grasp_geometry, plan_path_ga
+    from tactree.planners import grasp_geometry, plan_path_ga, reach_to_grasp
 
     registry.add(grasp_geometry.PLANNER, origin="tactree.planners")
     registry.add(plan_path_ga.PLANNER, origin="tactree.planners")
+    registry.add(reach_to_grasp.PLANNER, origin="tactree.planners")

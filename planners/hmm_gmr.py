@@ -37,6 +37,7 @@ from scipy.special import logsumexp
 from scipy.stats import multivariate_normal, norm
 
 from tactree.hmm_file import HmmFile
+from tactree.planners.dtw import warp_onto
 
 __all__ = ["SAMPLE_FIELDS", "HmmGmr", "GmrStep", "train_hmm_gmr", "left_to_right", "align_demonstrations", "DEVICE"]
 
@@ -110,38 +111,16 @@ def align_demonstrations(demos: Sequence[np.ndarray], rate: float = 100.0, coars
     demonstration to the next; aligned, the same phase falls at the same time in all of them."""
     demos = [np.asarray(d, dtype=float) for d in demos]
     reference = demos[int(np.argsort([len(d) for d in demos])[len(demos) // 2])]
-    keys = [0, 1, 2, 7]
-    scale = np.concatenate(demos)[:, keys].std(axis=0) + 1e-9
+    keys = np.array([0, 1, 2, 7])
+    scale = np.ones(demos[0].shape[1])
+    scale[keys] = np.concatenate(demos)[:, keys].std(axis=0) + 1e-9
     stride = max(1, int(round(rate / coarse)))
-    ref = reference[::stride, keys] / scale
     out = []
     for demo in demos:
-        path = _dtw(ref, demo[::stride, keys] / scale)
-        # for each coarse reference sample, the mean matched coarse demonstration sample; then at the full rate
-        matched = np.array([np.mean([j for i, j in path if i == k]) for k in range(len(ref))]) * stride
-        where = np.interp(np.arange(len(reference)) / stride, np.arange(len(ref)), matched)
-        warped = np.stack([np.interp(where, np.arange(len(demo)), demo[:, c]) for c in range(demo.shape[1])], axis=1)
+        warped = warp_onto(reference / scale, demo / scale, keys, stride) * scale
         warped[:, 3:6] = np.gradient(warped[:, :3], 1 / rate, axis=0)
         out.append(warped)
     return out
-
-
-def _dtw(a: np.ndarray, b: np.ndarray) -> list[tuple[int, int]]:
-    """The dynamic-time-warping path between sequences ``a`` and ``b`` (Euclidean cost), as index pairs."""
-    cost = np.linalg.norm(a[:, None, :] - b[None, :, :], axis=2)
-    n, m = cost.shape
-    acc = np.full((n + 1, m + 1), np.inf)
-    acc[0, 0] = 0.0
-    for i in range(1, n + 1):
-        row, prev = acc[i], acc[i - 1]
-        for j in range(1, m + 1):
-            row[j] = cost[i - 1, j - 1] + min(prev[j], prev[j - 1], row[j - 1])
-    i, j, path = n, m, []
-    while i > 0 and j > 0:
-        path.append((i - 1, j - 1))
-        step = int(np.argmin([acc[i - 1, j - 1], acc[i - 1, j], acc[i, j - 1]]))
-        i, j = (i - 1, j - 1) if step == 0 else (i - 1, j) if step == 1 else (i, j - 1)
-    return path[::-1]
 
 
 def _positive(covars: np.ndarray) -> np.ndarray:

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["minimum_jerk", "duration_for_peak_speed", "PEAK_SPEED_FACTOR"]
+__all__ = ["minimum_jerk", "minimum_jerk_share", "duration_for_peak_speed", "PEAK_SPEED_FACTOR"]
 
 PEAK_SPEED_FACTOR = 1.875
 """A minimum-jerk move's peak speed over its mean speed (15/8, at mid-move)."""
@@ -16,9 +16,16 @@ def minimum_jerk(start: np.ndarray, goal: np.ndarray, duration: float, t: float)
     ``duration`` [s]; before 0 it is at ``start``, after ``duration`` at ``goal``, at rest."""
     start, goal = np.asarray(start, dtype=float), np.asarray(goal, dtype=float)
     s = float(np.clip(t / duration, 0.0, 1.0))
-    where = start + (goal - start) * (10 * s**3 - 15 * s**4 + 6 * s**5)
+    where = start + (goal - start) * minimum_jerk_share(s)
     speed = (goal - start) * (30 * s**2 - 60 * s**3 + 30 * s**4) / duration
     return where, speed
+
+
+def minimum_jerk_share(s: np.ndarray | float) -> np.ndarray:
+    """How much of a minimum-jerk move is done at ``s``, its share of the duration (clipped to [0, 1]):
+    10 s³ − 15 s⁴ + 6 s⁵."""
+    s = np.clip(np.asarray(s, dtype=float), 0.0, 1.0)
+    return 10 * s**3 - 15 * s**4 + 6 * s**5
 
 
 def duration_for_peak_speed(distance: float, peak: float, shortest: float = 0.2) -> float:

@@ -26,6 +26,7 @@ BUILTIN_SKILL_MODULES = (
     "turn",
     "open_hand",
     "free_hand",
+    "play_hand_trajectory",
 )
 
 

@@ -1,0 +1,154 @@
+"""The reach-to-grasp synergy models of thesis ch. 7 on both simulated hands (§7.4), beside the thesis's orderings.
+
+For each hand its data set is generated anew with the seed the shipped library was trained on
+(``task_specs/synergies/<hand>.npz``), so the figures are on the training set, as the thesis's are:
+
+* **final-pose RMSE** (Fig. 7.5): per grasp type, the RMSE over the joints between the last demonstrated and the last
+  reconstructed posture, averaged over the type's five trials; per method and q the mean and spread over types;
+* **per-time-step RMSE at q = 3** (Figs. 7.7–7.9): the blended and each local model's RMSE over time, averaged over
+  trials, in 0.5 s bins, for the UB hand's types 14 and 25 and the AR10's moka funnel, jar lid and coffee spoon, with
+  which HMM states dominate (how long each holds the largest smoothed weight);
+* **executed grasps** (beyond the thesis): each type's planned trajectory (``plan_reach_to_grasp``'s) played on the
+  hand in MuJoCo over the type's object, and the object's weight switched on: held or not, by physics; the
+  demonstrations' mean trajectory is the reference;
+* **training time** per local model (as recorded at training) and **planning time** per call.
+
+    .venv/bin/python bench/reach_to_grasp.py [--json OUT]          # ≈ 2 min on one core
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from pathlib import Path
+
+import numpy as np
+
+import tactree
+from tactree.context import RunContext
+from tactree.experiments.grasp_types import GRASP_TYPES
+from tactree.experiments.reach_to_grasp_data import generate
+from tactree.planners.local_synergy import LATENT_DIMS, METHODS, SynergyLibrary
+from tactree.planners.reach_to_grasp import LIBRARY_DIR, PlanReachToGraspParams, library, plan_reach_to_grasp
+from tactree.sim.grasp_rig import build_grasp_rig
+from tactree.sim.hand_backend import HandBackend
+
+SPECS = Path(__file__).resolve().parent.parent / "task_specs"
+
+TRAJECTORY_GRASPS = {"ubhand": ("tripod", "quadpod"), "ar10": ("moka_funnel", "jar_lid", "coffee_spoon")}
+"""The types whose trajectories the per-time-step figures follow: the UB hand's 14 and 25 (Fig. 7.7) and the AR10's
+three of Fig. 7.9."""
+BIN = 0.5
+"""Width of a per-time-step figure's time bins [s]."""
+
+
+def rmse(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """RMSE over the last axis (the joints)."""
+    return np.sqrt(np.mean((np.asarray(a) - np.asarray(b)) ** 2, axis=-1))
+
+
+def final_pose(lib: SynergyLibrary, data: np.ndarray) -> dict[str, dict[str, list[float]]]:
+    """Per method and q, each type's final-pose RMSE averaged over its trials [rad]."""
+    out: dict[str, dict[str, list[float]]] = {}
+    for (method, q), model in lib.models.items():
+        per_type = [float(np.mean([rmse(model.reconstruct(trial)[-1], trial[-1]) for trial in grasp])) for grasp in data]
+        out.setdefault(method, {})[f"q{q}"] = per_type
+    return out
+
+
+def over_time(lib: SynergyLibrary, data: np.ndarray, grasps: tuple[str, ...]) -> dict[str, dict]:
+    """For each named type: the blended and local RMSE over time at q = 3 in :data:`BIN` bins, and each state's share
+    of the time it dominates."""
+    out = {}
+    bins = int(round(BIN * lib.rate))
+    for name in grasps:
+        trials = data[lib.grasps.index(name)]
+        row: dict[str, object] = {}
+        for method in ("pca_seg", "gplvm_seg"):
+            model = lib.model(method, 3)  # type: ignore[arg-type]
+            blended = np.mean([rmse(model.reconstruct(t), t) for t in trials], axis=0)
+            local = np.mean([rmse(model.local(t), t) for t in trials], axis=0)
+            weights = np.mean([model.weights(t) for t in trials], axis=0)
+            row[method] = {"blended": _binned(blended, bins), "local": [_binned(x, bins) for x in local]}
+            row["dominant"] = np.bincount(weights.argmax(axis=1), minlength=len(model.codecs)).astype(float) / len(weights)
+            row["dominant"] = [round(float(x), 2) for x in row["dominant"]]  # type: ignore[union-attr]
+        out[name] = row
+    return out
+
+
+def _binned(x: np.ndarray, bins: int) -> list[float]:
+    return [round(float(x[i:i + bins].mean()), 4) for i in range(0, len(x), bins)]
+
+
+def executed(hand: str, lib: SynergyLibrary, data: np.ndarray) -> dict[str, dict[str, object]]:
+    """Per method and q (and the demonstrations' mean), which types' planned trajectories hold their object."""
+    types = {g.name: g for g in GRASP_TYPES[hand]}
+    plans: dict[str, dict[str, np.ndarray]] = {"demonstrated": {g: data[i].mean(axis=0) for i, g in enumerate(lib.grasps)}}
+    ctx = RunContext(HandBackend(tactree.load(SPECS / "reach_to_grasp_ar10.yaml").cell, seed=0))  # the spec's own cell
+    timings = []
+    for method in METHODS:
+        for q in LATENT_DIMS:
+            key = f"{method} q{q}"
+            plans[key] = {}
+            for g in lib.grasps:
+                started = time.perf_counter()
+                result = plan_reach_to_grasp(PlanReachToGraspParams(hand=hand, grasp=g, latent_dim=q, method=method), ctx)  # type: ignore[arg-type]
+                timings.append(time.perf_counter() - started)
+                plans[key][g] = np.asarray(result["trajectory"])
+    out: dict[str, dict[str, object]] = {}
+    for key, by_grasp in plans.items():
+        outcomes = {g: build_grasp_rig(hand, types[g].obj).execute(trajectory, lib.rate) for g, trajectory in by_grasp.items()}  # type: ignore[arg-type]
+        out[key] = {"held": sorted(g for g, o in outcomes.items() if o.held), "n": len(outcomes),
+                    "force": round(float(np.mean([o.force for o in outcomes.values()])), 2),
+                    "drift_mm": round(float(np.median([o.drift_mm for o in outcomes.values()])), 2)}
+    out["planning_ms"] = {"median": round(float(np.median(timings)) * 1e3, 2), "max": round(float(np.max(timings)) * 1e3, 2),
+                          "calls": len(timings)}
+    return out
+
+
+def training_seconds(lib: SynergyLibrary) -> dict[str, list[float]]:
+    """Each GP-LVM's recorded training time [s], per model."""
+    return {f"{m} q{q}": [round(float(c.info["seconds"]), 1) for c in model.codecs]
+            for (m, q), model in lib.models.items() if m.startswith("gplvm")}
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--json", type=Path)
+    parser.add_argument("--hands", nargs="*", default=["ubhand", "ar10"])
+    args = parser.parse_args()
+    report = {}
+    for hand in args.hands:
+        lib = library(LIBRARY_DIR / f"{hand}.npz")
+        data = generate(hand, int(lib.info.get("seed", 0))).trajectories  # type: ignore[arg-type]
+        started = time.perf_counter()
+        finals = final_pose(lib, data)
+        report[hand] = {"grasps": list(lib.grasps), "final_pose": finals, "over_time": over_time(lib, data, TRAJECTORY_GRASPS[hand]),
+                        "executed": executed(hand, lib, data), "training_seconds": training_seconds(lib),
+                        "state_samples": lib.info.get("state_samples")}
+        print(f"\n## {hand}: {len(lib.grasps)} grasp types × {data.shape[1]} trials ({time.perf_counter() - started:.0f} s)")
+        print("final-pose RMSE [rad], mean ± sd over types:")
+        for method in METHODS:
+            cells = [f"q{q} {np.mean(finals[method][f'q{q}']):.4f} ± {np.std(finals[method][f'q{q}']):.4f}" for q in LATENT_DIMS]
+            print(f"  {method:10s} " + "   ".join(cells))
+        for name, row in report[hand]["over_time"].items():
+            print(f"over time, {name}: dominant-state shares {row['dominant']}")
+            for method in ("pca_seg", "gplvm_seg"):
+                print(f"  {method:10s} blended {row[method]['blended']}")
+                for n, local in enumerate(row[method]["local"]):
+                    print(f"  {'':10s} local {n}  {local}")
+        ex = report[hand]["executed"]
+        print("executed: held / types, mean contact force [N], median drift [mm]")
+        for key, row in ex.items():
+            if key != "planning_ms":
+                print(f"  {key:14s} {len(row['held']):2d} / {row['n']}  {row['force']:6.2f}  {row['drift_mm']:7.2f}")
+        print(f"planning per call: {ex['planning_ms']}")
+        secs = [s for v in report[hand]["training_seconds"].values() for s in v]
+        print(f"training per GP-LVM: median {np.median(secs):.1f} s, max {max(secs):.1f} s")
+    if args.json:
+        args.json.write_text(json.dumps(report, indent=1, default=float))
+
+
+if __name__ == "__main__":
+    main()
