@@ -92,8 +92,9 @@ def executed(hand: str, lib: SynergyLibrary, data: np.ndarray) -> dict[str, dict
             key = f"{method} q{q}"
             plans[key] = {}
             for g in lib.grasps:
+                params = PlanReachToGraspParams(hand=hand, grasp=g, latent_dim=q, method=method)  # type: ignore[arg-type]
                 started = time.perf_counter()
-                result = plan_reach_to_grasp(PlanReachToGraspParams(hand=hand, grasp=g, latent_dim=q, method=method), ctx)  # type: ignore[arg-type]
+                result = plan_reach_to_grasp(params, ctx)
                 timings.append(time.perf_counter() - started)
                 plans[key][g] = np.asarray(result["trajectory"])
     out: dict[str, dict[str, object]] = {}
@@ -101,8 +102,11 @@ def executed(hand: str, lib: SynergyLibrary, data: np.ndarray) -> dict[str, dict
         outcomes = {g: build_grasp_rig(hand, types[g].obj).execute(trajectory, lib.rate) for g, trajectory in by_grasp.items()}  # type: ignore[arg-type]
         out[key] = {"held": sorted(g for g, o in outcomes.items() if o.held), "n": len(outcomes),
                     "force": round(float(np.mean([o.force for o in outcomes.values()])), 2),
-                    "drift_mm": round(float(np.median([o.drift_mm for o in outcomes.values()])), 2)}
-    out["planning_ms"] = {"median": round(float(np.median(timings)) * 1e3, 2), "max": round(float(np.max(timings)) * 1e3, 2),
+                    "drift_mm": round(float(np.median([o.drift_mm for o in outcomes.values()])), 2),
+                    "pushed_mm": round(float(np.mean([o.pushed_mm for o in outcomes.values()])), 2),
+                    "contact_at": {g: o.contact_at for g, o in outcomes.items()}}
+    out["planning_ms"] = {"median": round(float(np.median(timings)) * 1e3, 2), "p95": round(float(np.percentile(timings, 95)) * 1e3, 2),
+                          "max": round(float(np.max(timings)) * 1e3, 2),
                           "calls": len(timings)}
     return out
 
@@ -139,10 +143,15 @@ def main() -> None:
                 for n, local in enumerate(row[method]["local"]):
                     print(f"  {'':10s} local {n}  {local}")
         ex = report[hand]["executed"]
-        print("executed: held / types, mean contact force [N], median drift [mm]")
+        print("executed: held / types, mean contact force [N], median drift under the weight [mm], mean push while "
+              "closing [mm], first contact vs the demonstration's [s, mean |difference|]")
+        reference = ex["demonstrated"]["contact_at"]
         for key, row in ex.items():
             if key != "planning_ms":
-                print(f"  {key:14s} {len(row['held']):2d} / {row['n']}  {row['force']:6.2f}  {row['drift_mm']:7.2f}")
+                lead = [abs(row["contact_at"][g] - reference[g]) for g in reference
+                        if row["contact_at"].get(g) is not None and reference[g] is not None]
+                print(f"  {key:14s} {len(row['held']):2d} / {row['n']}  {row['force']:6.2f}  {row['drift_mm']:7.2f}  "
+                      f"{row['pushed_mm']:6.2f}  {np.mean(lead) if lead else float('nan'):.3f}")
         print(f"planning per call: {ex['planning_ms']}")
         secs = [s for v in report[hand]["training_seconds"].values() for s in v]
         print(f"training per GP-LVM: median {np.median(secs):.1f} s, max {max(secs):.1f} s")

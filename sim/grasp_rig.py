@@ -68,6 +68,11 @@ class GraspOutcome:
     """Sum of the contact normal forces on it at the end [N]."""
     digits: int
     """Digits touching it at the end."""
+    pushed_mm: float = 0.0
+    """How far the closing fingers pushed the waiting object from its place before its weight came on [mm]: a
+    finger that arrives early or off its path shoves it."""
+    contact_at: float | None = None
+    """When a finger first touched it, from the trajectory's start [s]."""
 
 
 class GraspRig:
@@ -163,11 +168,17 @@ class GraspRig:
         judge the grasp (:meth:`hold_test`)."""
         trajectory = np.asarray(trajectory, dtype=float)
         self.place(trajectory[0])
-        for q in trajectory:
+        start = self.object_in_palm()
+        pushed, touched = 0.0, None
+        for k, q in enumerate(trajectory):
             self.command(q)
             self.step(1.0 / rate)
+            pushed = max(pushed, float(np.linalg.norm(self.object_in_palm() - start)))
+            if touched is None and self.contact()[1]:
+                touched = (k + 1) / rate
         self.step(0.3)
-        return self.hold_test()
+        held = self.hold_test()
+        return GraspOutcome(held.held, held.drift_mm, held.force, held.digits, round(pushed * 1e3, 2), touched)
 
     def _couple(self) -> None:
         """Settle the coupled joints onto their drivers after :meth:`place` (one solver pass a little way)."""
