@@ -13,7 +13,7 @@ For each hand its data set is generated anew with the seed the shipped library w
   demonstrations' mean trajectory is the reference;
 * **training time** per local model (as recorded at training) and **planning time** per call.
 
-    .venv/bin/python bench/reach_to_grasp.py [--json OUT]          # ≈ 2 min on one core
+    .venv/bin/python bench/reach_to_grasp.py [--json OUT] [--hands ubhand ar10]     # ≈ 75 s on one core
 """
 
 from __future__ import annotations
@@ -48,13 +48,17 @@ def rmse(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.sqrt(np.mean((np.asarray(a) - np.asarray(b)) ** 2, axis=-1))
 
 
-def final_pose(lib: SynergyLibrary, data: np.ndarray) -> dict[str, dict[str, list[float]]]:
-    """Per method and q, each type's final-pose RMSE averaged over its trials [rad]."""
-    out: dict[str, dict[str, list[float]]] = {}
+def final_pose(lib: SynergyLibrary, data: np.ndarray) -> tuple[dict[str, dict[str, list[float]]], dict[str, dict[str, float]]]:
+    """Per method and q: each type's final-pose RMSE averaged over its trials [rad], and the RMSE over every time step
+    of every trial."""
+    finals: dict[str, dict[str, list[float]]] = {}
+    whole: dict[str, dict[str, float]] = {}
     for (method, q), model in lib.models.items():
-        per_type = [float(np.mean([rmse(model.reconstruct(trial)[-1], trial[-1]) for trial in grasp])) for grasp in data]
-        out.setdefault(method, {})[f"q{q}"] = per_type
-    return out
+        rebuilt = [[model.reconstruct(trial) for trial in grasp] for grasp in data]
+        finals.setdefault(method, {})[f"q{q}"] = [float(np.mean([rmse(r[-1], t[-1]) for r, t in zip(rs, ts, strict=True)]))
+                                                  for rs, ts in zip(rebuilt, data, strict=True)]
+        whole.setdefault(method, {})[f"q{q}"] = float(np.sqrt(np.mean((np.asarray(rebuilt) - data) ** 2)))
+    return finals, whole
 
 
 def over_time(lib: SynergyLibrary, data: np.ndarray, grasps: tuple[str, ...]) -> dict[str, dict]:
@@ -71,13 +75,14 @@ def over_time(lib: SynergyLibrary, data: np.ndarray, grasps: tuple[str, ...]) ->
             local = np.mean([rmse(model.local(t), t) for t in trials], axis=0)
             weights = np.mean([model.weights(t) for t in trials], axis=0)
             row[method] = {"blended": _binned(blended, bins), "local": [_binned(x, bins) for x in local]}
-            row["dominant"] = np.bincount(weights.argmax(axis=1), minlength=len(model.codecs)).astype(float) / len(weights)
-            row["dominant"] = [round(float(x), 2) for x in row["dominant"]]  # type: ignore[union-attr]
+        shares = np.bincount(weights.argmax(axis=1), minlength=len(model.codecs)) / len(weights)  # the HMM both share
+        row["dominant"] = [round(float(x), 2) for x in shares]
         out[name] = row
     return out
 
 
 def _binned(x: np.ndarray, bins: int) -> list[float]:
+    """The means of ``x`` over consecutive spans of ``bins`` samples."""
     return [round(float(x[i:i + bins].mean()), 4) for i in range(0, len(x), bins)]
 
 
@@ -118,6 +123,7 @@ def training_seconds(lib: SynergyLibrary) -> dict[str, list[float]]:
 
 
 def main() -> None:
+    """Run the figures for each hand and print them (``--json`` writes them all)."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--json", type=Path)
     parser.add_argument("--hands", nargs="*", default=["ubhand", "ar10"])
@@ -127,8 +133,8 @@ def main() -> None:
         lib = library(LIBRARY_DIR / f"{hand}.npz")
         data = generate(hand, int(lib.info.get("seed", 0))).trajectories  # type: ignore[arg-type]
         started = time.perf_counter()
-        finals = final_pose(lib, data)
-        report[hand] = {"grasps": list(lib.grasps), "final_pose": finals, "over_time": over_time(lib, data, TRAJECTORY_GRASPS[hand]),
+        finals, whole = final_pose(lib, data)
+        report[hand] = {"grasps": list(lib.grasps), "final_pose": finals, "trajectory": whole, "over_time": over_time(lib, data, TRAJECTORY_GRASPS[hand]),
                         "executed": executed(hand, lib, data), "training_seconds": training_seconds(lib),
                         "state_samples": lib.info.get("state_samples")}
         print(f"\n## {hand}: {len(lib.grasps)} grasp types × {data.shape[1]} trials ({time.perf_counter() - started:.0f} s)")
@@ -136,6 +142,9 @@ def main() -> None:
         for method in METHODS:
             cells = [f"q{q} {np.mean(finals[method][f'q{q}']):.4f} ± {np.std(finals[method][f'q{q}']):.4f}" for q in LATENT_DIMS]
             print(f"  {method:10s} " + "   ".join(cells))
+        print("whole-trajectory RMSE [rad], every time step of every trial:")
+        for method in METHODS:
+            print(f"  {method:10s} " + "   ".join(f"q{q} {whole[method][f'q{q}']:.4f}" for q in LATENT_DIMS))
         for name, row in report[hand]["over_time"].items():
             print(f"over time, {name}: dominant-state shares {row['dominant']}")
             for method in ("pca_seg", "gplvm_seg"):

@@ -39,6 +39,8 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from scipy.linalg import cho_factor, cho_solve
 
+from tactree.planners.pca_synergy import checked_samples
+
 if TYPE_CHECKING:
     import torch
 
@@ -49,7 +51,7 @@ NOISE_FLOOR = 1e-6
 SCALE_FLOOR = 1e-6
 """The least standard deviation used to standardise (data that never move stay finite)."""
 INITIAL_NOISE = 1e-2
-"""σ² at the start of training, in standardised units (1 % of each joint's variance)."""
+"""σ² at the start of training, in standardised units (1 % of the joints' mean variance)."""
 LEARNING_RATE = 1e-2
 """Adam's step size, for both the MLP pre-training and the likelihood optimisation."""
 PRETRAIN_STEPS = 200
@@ -184,19 +186,15 @@ def fit_gplvm(y: np.ndarray, latent_dim: int, *, active: int = 500, hidden: int 
               back_constrained: bool = True, seed: int = 0) -> Gplvm:
     """Train a GP-LVM on the (N, D) samples ``y`` (joint angles [rad]) with a ``latent_dim``-dimensional latent space.
 
-    The data are standardised per joint and reduced to ``active`` rows by :func:`farthest_points`. The encoder MLP
+    The data are centred, scaled by one common factor (:attr:`Gplvm.scale`) and reduced to ``active`` rows by :func:`farthest_points`. The encoder MLP
     (``hidden`` units per tanh layer) is first fitted to the active rows' PCA coordinates; then the negative log
     marginal likelihood (Eq. 7.4) of the active set is minimised with Adam for ``iterations`` steps, over the MLP's
     weights and the log-hyperparameters (back-constrained, Eq. 7.5), or, with ``back_constrained=False``, over the
     latent points themselves, after which the MLP is fitted to map the active rows onto them. Either way the stored
     latent points are the encoder's image of the active rows and α is computed from them, so encode and decode agree.
     Runs torch on one thread; the wall time is ``info["seconds"]``."""
-    y = np.asarray(y, dtype=float)
-    if y.ndim != 2:
-        raise ValueError(f"y must be (N, D), got shape {y.shape}")
-    n, d = y.shape
-    if not 1 <= latent_dim <= d:
-        raise ValueError(f"latent_dim must be in 1..{d}, got {latent_dim}")
+    y = checked_samples(y, latent_dim)
+    n = len(y)
     if n <= latent_dim:
         raise ValueError(f"a {latent_dim}-D latent space needs more than {latent_dim} samples, got {n}")
     if active <= latent_dim:
@@ -262,7 +260,7 @@ def _fit(y: np.ndarray, q: int, m: int, hidden: int, iterations: int, back_const
     pca_t = torch.from_numpy(pca)
     regress(y_active, pca_t, PRETRAIN_STEPS)
 
-    # Log-parameters: σ_r² = 1 (the standardised joints have unit variance), γ as above, σ² = floor + e^s.
+    # Log-parameters: σ_r² = 1 (the standardised joints' mean variance is one), γ as above, σ² = floor + e^s.
     log_signal = torch.zeros((), dtype=f64, requires_grad=True)
     log_gamma = torch.tensor(math.log(gamma0), dtype=f64, requires_grad=True)
     log_noise = torch.tensor(math.log(INITIAL_NOISE - NOISE_FLOOR), dtype=f64, requires_grad=True)

@@ -39,7 +39,7 @@ from scipy.stats import multivariate_normal, norm
 from tactree.hmm_file import HmmFile
 from tactree.planners.dtw import warp_onto
 
-__all__ = ["SAMPLE_FIELDS", "HmmGmr", "GmrStep", "train_hmm_gmr", "left_to_right", "align_demonstrations", "DEVICE"]
+__all__ = ["SAMPLE_FIELDS", "HmmGmr", "GmrStep", "train_hmm_gmr", "left_to_right", "fit_left_to_right", "align_demonstrations", "DEVICE"]
 
 SAMPLE_FIELDS = ("x", "y", "z", "vx", "vy", "vz", "gripper_velocity", "grip")
 """The features of a sample y (Eq. 6.13), in order."""
@@ -78,6 +78,19 @@ def left_to_right(demos: Sequence[np.ndarray], states: int) -> tuple[np.ndarray,
     return startprob, transmat, means, covars
 
 
+def fit_left_to_right(demos: Sequence[np.ndarray], states: int, *, iterations: int = 50, tol: float = 1e-3,
+                      seed: int = 0) -> GaussianHMM:
+    """A full-covariance Gaussian HMM fitted to ``demos`` by hmmlearn's Baum–Welch from :func:`left_to_right`'s chain:
+    its zero transitions stay zero through EM, so it only stays or advances by one state."""
+    startprob, transmat, means, covars = left_to_right(demos, states)
+    hmm = GaussianHMM(n_components=states, covariance_type="full", n_iter=iterations, tol=tol, min_covar=MIN_COVAR,
+                      init_params="", params="tmc", random_state=seed)
+    hmm.startprob_, hmm.transmat_, hmm.means_, hmm.covars_ = startprob, transmat, means, covars
+    logging.getLogger("hmmlearn.base").setLevel(logging.ERROR)  # a step's small loss of likelihood is in the notes, not on the console
+    hmm.fit(np.concatenate(demos), [len(d) for d in demos])
+    return hmm
+
+
 def train_hmm_gmr(demos: Sequence[np.ndarray], states: int, *, iterations: int = 50, rate: float = 100.0,
                   notes: dict | None = None) -> HmmFile:
     """Fit the Eq. 6.14 HMM to demonstrations (each an array of samples y, shape (T, 8), at ``rate`` Hz, aligned by
@@ -88,14 +101,9 @@ def train_hmm_gmr(demos: Sequence[np.ndarray], states: int, *, iterations: int =
         raise ValueError(f"each demonstration is an array of samples with {len(SAMPLE_FIELDS)} features")
     if min(len(d) for d in demos) < states:
         raise ValueError(f"a demonstration shorter than {states} samples cannot be cut into {states} states")
-    startprob, transmat, means, covars = left_to_right(demos, states)
-    hmm = GaussianHMM(n_components=states, covariance_type="full", n_iter=iterations, tol=1e-3, min_covar=MIN_COVAR,
-                      init_params="", params="tmc", random_state=0)
-    hmm.startprob_, hmm.transmat_, hmm.means_, hmm.covars_ = startprob, transmat, means, covars
+    hmm = fit_left_to_right(demos, states, iterations=iterations)
     data = np.concatenate(demos)
     lengths = [len(d) for d in demos]
-    logging.getLogger("hmmlearn.base").setLevel(logging.ERROR)  # a step's small loss of likelihood is in the notes, not on the console
-    hmm.fit(data, lengths)
     ends = np.cumsum([_spans(hmm.predict(d), states) for d in demos], axis=1) / rate
     info = {"state_ends": np.stack([ends.mean(axis=0), ends.std(axis=0)], axis=1).tolist(),"rate": rate, "demonstrations": len(demos), "samples": int(data.shape[0]),
             "log_likelihood": float(hmm.score(data, lengths)), "iterations": int(hmm.monitor_.iter),

@@ -19,7 +19,6 @@ alone (decode and blend, no data needed). A library is one ``.npz`` file (:meth:
 from __future__ import annotations
 
 import json
-import logging
 import time
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -30,7 +29,7 @@ import numpy as np
 from hmmlearn.hmm import GaussianHMM
 
 from tactree.planners.gplvm import Gplvm, fit_gplvm
-from tactree.planners.hmm_gmr import left_to_right
+from tactree.planners.hmm_gmr import fit_left_to_right
 from tactree.planners.pca_synergy import PcaSynergy, fit_pca
 from tactree.planners.phase_blending import blend, smoothed_weights
 
@@ -51,13 +50,7 @@ Codec = Gplvm | PcaSynergy
 def train_segmentation(demos: Sequence[np.ndarray], states: int = STATES, seed: int = 0) -> GaussianHMM:
     """The left-right Gaussian HMM (full covariances) of ``demos`` (each samples × joints), by Baum–Welch from the
     chain that cuts every demonstration into equal spans; its zero transitions stay zero, so it never moves back."""
-    startprob, transmat, means, covars = left_to_right(demos, states)
-    hmm = GaussianHMM(n_components=states, covariance_type="full", n_iter=_HMM_ITERATIONS, tol=1e-2, min_covar=1e-5,
-                      init_params="", params="tmc", random_state=seed)
-    hmm.startprob_, hmm.transmat_, hmm.means_, hmm.covars_ = startprob, transmat, means, covars
-    logging.getLogger("hmmlearn.base").setLevel(logging.ERROR)
-    hmm.fit(np.concatenate(demos), [len(d) for d in demos])
-    return hmm
+    return fit_left_to_right(demos, states, iterations=_HMM_ITERATIONS, tol=1e-2, seed=seed)
 
 
 def segment(hmm: GaussianHMM, y: np.ndarray) -> np.ndarray:
@@ -75,10 +68,6 @@ class SynergyModel:
     hmm: GaussianHMM | None
     plans: dict[str, tuple[np.ndarray, np.ndarray]] = field(default_factory=dict)
     """Per grasp type: the latent trajectories (codecs, T, q) and blend weights (T, codecs)."""
-
-    @property
-    def segmented(self) -> bool:
-        return self.hmm is not None
 
     def weights(self, y: np.ndarray) -> np.ndarray:
         """The blend weights of trajectory ``y`` (T, codecs): the smoothed state posteriors γ_{t,n} (Eq. 7.6–7.8);
@@ -126,6 +115,7 @@ class SynergyLibrary:
     info: dict[str, Any] = field(default_factory=dict)
 
     def model(self, method: Method, latent_dim: int) -> SynergyModel:
+        """The model of ``method`` at q = ``latent_dim``, or a ``KeyError`` naming the library's models."""
         key = (method, latent_dim)
         if key not in self.models:
             raise KeyError(f"the {self.hand} library has no {method} model at q = {latent_dim} "
@@ -138,6 +128,8 @@ class SynergyLibrary:
         return (np.asarray(trajectory) - lo) / (hi - lo)
 
     def save(self, path: Path) -> None:
+        """Write the library to ``path`` (``.npz``, no pickles): the HMM once, every model's codecs and plans, and
+        the rest as JSON."""
         arrays: dict[str, np.ndarray] = {}
         hmm = next((m.hmm for m in self.models.values() if m.hmm is not None), None)
         if hmm is not None:

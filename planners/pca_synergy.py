@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["PcaSynergy", "fit_pca"]
+__all__ = ["PcaSynergy", "fit_pca", "checked_samples"]
 
 
 @dataclass(frozen=True)
@@ -56,14 +56,21 @@ class PcaSynergy:
                    np.asarray(arrays[f"{prefix}.explained"], dtype=float))
 
 
-def fit_pca(y: np.ndarray, latent_dim: int) -> PcaSynergy:
-    """The first ``latent_dim`` principal components of the (N, D) samples ``y``, by SVD of the centred data."""
+def checked_samples(y: np.ndarray, latent_dim: int) -> np.ndarray:
+    """``y`` as an (N, D) float array for a codec of ``latent_dim`` ≤ D dimensions, or the ``ValueError`` saying why
+    not."""
     y = np.asarray(y, dtype=float)
     if y.ndim != 2:
         raise ValueError(f"y must be (N, D), got shape {y.shape}")
-    n, d = y.shape
-    if not 1 <= latent_dim <= d:
-        raise ValueError(f"latent_dim must be in 1..{d}, got {latent_dim}")
+    if not 1 <= latent_dim <= y.shape[1]:
+        raise ValueError(f"latent_dim must be in 1..{y.shape[1]}, got {latent_dim}")
+    return y
+
+
+def fit_pca(y: np.ndarray, latent_dim: int) -> PcaSynergy:
+    """The first ``latent_dim`` principal components of the (N, D) samples ``y``, by SVD of the centred data."""
+    y = checked_samples(y, latent_dim)
+    n = len(y)
     if n < max(2, latent_dim):
         raise ValueError(f"PCA with {latent_dim} components needs at least {max(2, latent_dim)} samples, got {n}")
     mean = y.mean(axis=0)

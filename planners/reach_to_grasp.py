@@ -4,8 +4,8 @@ planner.
 The planner decodes the grasp type's stored plan, its latent trajectory in each local synergy subspace, and blends
 the local decodings by the smoothed HMM posteriors (:meth:`~tactree.planners.local_synergy.SynergyModel.plan`,
 Eq. 7.6–7.9); the global and PCA baselines plan the same way with one codec. The result (``out:``) holds the joint
-trajectory [rad] at the library's rate, the same as closure per joint (0 open, 1 closed, what
-``play_hand_trajectory`` drives a hand along), and how long planning took.
+trajectory [rad] at the library's rate, the same as closure per joint (0 at the start of the joint's range, 1 at its
+end: for the AR10, open and closed; what ``play_hand_trajectory`` drives a hand along), and how long planning took.
 
 The shipped libraries (``task_specs/synergies/<hand>.npz``) are retrained by
 ``python -m tactree.experiments.synergy_models``; ``library:`` names another file.
@@ -19,7 +19,6 @@ from importlib import resources
 from pathlib import Path
 from typing import Any, Literal
 
-import numpy as np
 from pydantic import Field, model_validator
 
 from tactree.context import RunContext
@@ -43,6 +42,9 @@ def library(path: Path) -> SynergyLibrary:
 
 
 class PlanReachToGraspParams(StrictModel):
+    """Which hand's library, grasp type, method and latent dimension; checked against the library when the spec is
+    loaded."""
+
     hand: Literal["ar10", "ubhand"] = Field("ar10", description="the hand whose synergy library plans: the AR10 (10 joints) "
                                             "or the UB-Hand-IV-like hand (15)")
     grasp: str = Field(description="the grasp type, by name (the AR10's coffee-preparation grasps, the UB hand's 31 types)")
@@ -52,6 +54,7 @@ class PlanReachToGraspParams(StrictModel):
     library: str | None = Field(None, description="a synergy library file (default: the shipped one of `hand`)")
 
     def path(self) -> Path:
+        """The library file these params read."""
         return Path(self.library) if self.library else LIBRARY_DIR / f"{self.hand}.npz"
 
     @model_validator(mode="after")
@@ -64,7 +67,10 @@ class PlanReachToGraspParams(StrictModel):
             raise ValueError(f"library {self.path()} is the {lib.hand}'s, not the {self.hand}'s")
         if self.grasp not in lib.grasps:
             raise ValueError(f"the {self.hand} has no grasp type `{self.grasp}` (it has {', '.join(lib.grasps)})")
-        lib.model(self.method, self.latent_dim)
+        try:
+            lib.model(self.method, self.latent_dim)
+        except KeyError as e:
+            raise ValueError(e.args[0]) from None
         return self
 
 
@@ -74,7 +80,7 @@ def plan_reach_to_grasp(p: PlanReachToGraspParams, ctx: RunContext) -> dict[str,
     started = time.perf_counter()
     trajectory = lib.model(p.method, p.latent_dim).plan(p.grasp)
     seconds = time.perf_counter() - started
-    closure = np.clip(lib.closure(trajectory), 0.0, 1.0)
+    closure = lib.closure(trajectory)
     return {"hand": p.hand, "grasp": p.grasp, "method": p.method, "latent_dim": p.latent_dim, "rate": lib.rate,
             "joints": list(lib.joints), "trajectory": trajectory.round(5).tolist(), "closure": closure.round(5).tolist(),
             "final": trajectory[-1].round(4).tolist(), "planning_ms": round(seconds * 1e3, 2)}

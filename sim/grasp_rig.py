@@ -24,7 +24,8 @@ import numpy as np
 from tactree.sim.hands import FINGERS, add_ar10, hand_spec
 from tactree.sim.ubhand import DIGITS, JOINTS, add_ubhand
 
-__all__ = ["GraspRig", "GraspObject", "GraspOutcome", "HAND_JOINTS", "HELD_WITHIN", "HOLD_TIME", "RigHand", "build_grasp_rig"]
+__all__ = ["GraspRig", "GraspObject", "GraspOutcome", "HAND_JOINTS", "HELD_WITHIN", "HOLD_TIME", "RigHand", "build_grasp_rig",
+           "joint_ranges"]
 
 RigHand = Literal["ubhand", "ar10"]
 HAND_JOINTS: dict[str, tuple[str, ...]] = {"ubhand": JOINTS, "ar10": tuple(f"{f}/j{k}" for f in FINGERS["ar10"] for k in range(2))}
@@ -96,6 +97,23 @@ class GraspRig:
             if "/" in name and name.split("/")[0] in digits:
                 self._digit_of[g] = name.split("/")[0]
         self._geom = model.geom("object").id
+        self._object_joints = [model.joint(f"object/{a}").id for a in ("x", "y", "z", "turn")]
+        self._waiting = (model.body_gravcomp[self._body], model.jnt_stiffness[self._slides].copy())
+
+    @property
+    def ranges(self) -> np.ndarray:
+        """Each actuated joint's range [rad], shape (joints, 2)."""
+        return self._range.copy()
+
+    def reset_object(self) -> None:
+        """Put the object back where it waits, weightless on its suspension (as :meth:`hold_test` found it)."""
+        self.model.body_gravcomp[self._body], stiffness = self._waiting[0], self._waiting[1]
+        self.model.jnt_stiffness[self._slides] = stiffness
+        for j in self._object_joints:
+            adr, dof = self.model.jnt_qposadr[j], self.model.jnt_dofadr[j]
+            width = 4 if self.model.jnt_type[j] == mujoco.mjtJoint.mjJNT_BALL else 1
+            self.data.qpos[adr:adr + width] = self.model.qpos0[adr:adr + width]
+            self.data.qvel[dof:dof + (3 if width == 4 else 1)] = 0.0
 
     def angles(self) -> np.ndarray:
         """The actuated joints' angles [rad]."""
@@ -106,7 +124,8 @@ class GraspRig:
         self.data.ctrl[self._act] = np.clip(np.asarray(q, dtype=float), self._range[:, 0], self._range[:, 1])
 
     def place(self, q: Sequence[float] | np.ndarray) -> None:
-        """Put the hand at posture ``q`` at rest, its servos holding it there."""
+        """Put the hand at posture ``q`` at rest, its servos holding it there, and the object back where it waits."""
+        self.reset_object()
         self.data.qpos[self._qpos] = q
         self.data.qvel[:] = 0.0
         self.command(q)
@@ -114,6 +133,7 @@ class GraspRig:
         self._couple()
 
     def step(self, duration: float) -> None:
+        """Advance the physics by ``duration`` [s]."""
         for _ in range(max(1, int(round(duration / self.model.opt.timestep)))):
             mujoco.mj_step(self.model, self.data)
 
@@ -150,7 +170,8 @@ class GraspRig:
         return force, touching
 
     def hold_test(self, duration: float = HOLD_TIME) -> GraspOutcome:
-        """Let the suspension go and the object's weight come on; judge whether the hand holds it for ``duration``."""
+        """Let the suspension go and the object's weight come on; judge whether the hand holds it for ``duration``.
+        The object stays released until :meth:`place` puts it back."""
         start = self.object_in_palm()
         self.model.body_gravcomp[self._body] = 0.0
         self.model.jnt_stiffness[self._slides] = 0.0
@@ -192,8 +213,7 @@ def build_grasp_rig(hand: RigHand, obj: GraspObject) -> GraspRig:
     spec.option.impratio = 10.0
     spec.option.noslip_iterations = 10  # the soft contacts' creep under a steady load is numerical, not the grip's
     mount = spec.worldbody.add_body(name="mount", pos=[0, 0, 0.3], quat=_DOWN)
-    palm = (add_ubhand if hand == "ubhand" else add_ar10)(spec, mount)
-    palm.gravcomp = 1.0
+    (add_ubhand if hand == "ubhand" else add_ar10)(spec, mount)
     rot = np.zeros(9)
     mujoco.mju_quat2Mat(rot, np.asarray(_DOWN))
     where = np.array([0, 0, 0.3]) + rot.reshape(3, 3) @ np.asarray(obj.at)
@@ -213,3 +233,8 @@ def build_grasp_rig(hand: RigHand, obj: GraspObject) -> GraspRig:
     rig = GraspRig(hand, obj, model, data)
     rig.place(np.zeros(len(rig.joints)))
     return rig
+
+
+def joint_ranges(hand: RigHand) -> np.ndarray:
+    """Each actuated joint's range in ``hand``'s model [rad], shape (joints, 2)."""
+    return build_grasp_rig(hand, GraspObject("sphere", (0.01,), (0.0, 0.0, 0.5))).ranges

@@ -6,13 +6,13 @@ from typing import Annotated, Literal
 
 from pydantic import Field
 
-from tactree.backend import Arm, Gripper, VelocityArm
+from tactree.backend import Arm, Gripper, Hand, VelocityArm
 from tactree.geometry import Pose
 from tactree.modelcheck import StrictModel
 from tactree.skills.base import Program, SkillBehaviour
 from tactree.units import Force, Length, Velocity
 
-__all__ = ["ArmName", "GripForce", "SkillParams", "MotionParams", "VelocityArmSkill", "approach", "retreat", "set_gripper"]
+__all__ = ["ArmName", "GripForce", "SkillParams", "MotionParams", "VelocityArmSkill", "HandSkill", "approach", "retreat", "set_gripper"]
 
 ArmName = Literal["left", "right"]
 """``left`` carries the gripper with the sensorized finger, ``right`` the taping gun (§3.2)."""
@@ -70,3 +70,18 @@ class VelocityArmSkill(SkillBehaviour):
         if self.params.arm not in arms:
             self.fail(f"no velocity arm `{self.params.arm}` in this cell" + (f" (it has {', '.join(arms)})" if arms else " (it has none)"))
         return arms[self.params.arm]
+
+
+class HandSkill(SkillBehaviour):
+    """A skill that drives one of the backend's hands, named by its ``hand`` param: it finds the hand or fails naming
+    the ones there are, and stops it whenever it ends."""
+
+    def stop_devices(self) -> None:
+        if self.params is not None and self.params.hand in self.ctx.backend.hands:
+            self.ctx.backend.hands[self.params.hand].stop()
+
+    def hand(self) -> Hand:
+        hands = self.ctx.backend.hands
+        if self.params.hand not in hands:
+            self.fail(f"no hand `{self.params.hand}` in this cell" + (f" (it has {', '.join(hands)})" if hands else " (it has none)"))
+        return hands[self.params.hand]

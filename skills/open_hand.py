@@ -13,8 +13,8 @@ from typing import Annotated
 import numpy as np
 from pydantic import Field
 
-from tactree.skills.base import Program, SkillBehaviour, skill
-from tactree.skills.common import SkillParams
+from tactree.skills.base import Program, skill
+from tactree.skills.common import HandSkill, SkillParams
 
 __all__ = ["OpenHand", "OpenHandParams"]
 
@@ -25,19 +25,12 @@ class OpenHandParams(SkillParams):
 
 
 @skill("open_hand", params=OpenHandParams, resources={"hand": "{hand}"}, summary="open a hand fully along its synergy")
-class OpenHand(SkillBehaviour):
+class OpenHand(HandSkill):
     params: OpenHandParams
-
-    def stop_devices(self) -> None:
-        if self.params is not None and self.params.hand in self.ctx.backend.hands:
-            self.ctx.backend.hands[self.params.hand].stop()
 
     def program(self) -> Program:
         p = self.params
-        hands = self.ctx.backend.hands
-        if p.hand not in hands:
-            self.fail(f"no hand `{p.hand}` in this cell" + (f" (it has {', '.join(hands)})" if hands else " (it has none)"))
-        hand = hands[p.hand]
+        hand = self.hand()
         start = self.ctx.now()
         # a whole span at ``rate`` opens any hand from fully closed; the set-points stop at the open pose
         duration = 1.0 / p.rate

@@ -15,14 +15,16 @@ from typing import Annotated, Any
 import numpy as np
 from pydantic import Field
 
-from tactree.skills.base import Program, SkillBehaviour, SkillFailure, skill
-from tactree.skills.common import SkillParams
+from tactree.skills.base import Program, SkillFailure, skill
+from tactree.skills.common import HandSkill, SkillParams
 from tactree.units import Duration
 
 __all__ = ["PlayHandTrajectory", "PlayHandTrajectoryParams"]
 
 
 class PlayHandTrajectoryParams(SkillParams):
+    """The hand, the plan to play and how long to hold its end."""
+
     hand: str = Field("hand", description="the hand to drive")
     trajectory: Any = Field(description="a plan_reach_to_grasp result (from the blackboard): `closure` per joint over time and `rate`")
     settle: Annotated[Duration, Field(ge=0, le=10, description="how long to hold the last set-points after the plan's end")] = 0.5
@@ -37,24 +39,20 @@ def _closure(value: Any, joints: int) -> tuple[np.ndarray, float]:
         raise SkillFailure(f"a hand trajectory's closure is samples × joints; got an array of shape {closure.shape}")
     if closure.shape[1] != joints:
         raise SkillFailure(f"the plan is for a hand of {closure.shape[1]} joints (the {value.get('hand', '?')}); this hand has {joints}")
-    return np.clip(closure, 0.0, 1.0), float(value["rate"])
+    rate = float(value["rate"])
+    if not rate > 0:
+        raise SkillFailure(f"a hand trajectory's rate must be positive; got {value['rate']}")
+    return np.clip(closure, 0.0, 1.0), rate  # the set-points stop at the joints' ranges anyway
 
 
 @skill("play_hand_trajectory", params=PlayHandTrajectoryParams, resources={"hand": "{hand}"},
        summary="drive a hand along a planned joint trajectory (a reach-to-grasp synergy plan)")
-class PlayHandTrajectory(SkillBehaviour):
+class PlayHandTrajectory(HandSkill):
     params: PlayHandTrajectoryParams
-
-    def stop_devices(self) -> None:
-        if self.params is not None and self.params.hand in self.ctx.backend.hands:
-            self.ctx.backend.hands[self.params.hand].stop()
 
     def program(self) -> Program:
         p = self.params
-        hands = self.ctx.backend.hands
-        if p.hand not in hands:
-            self.fail(f"no hand `{p.hand}` in this cell" + (f" (it has {', '.join(hands)})" if hands else " (it has none)"))
-        hand = hands[p.hand]
+        hand = self.hand()
         span = -np.asarray(hand.synergy, dtype=float)  # closing moves the set-points by closed − open
         closure, rate = _closure(p.trajectory, len(span))
         times = np.arange(len(closure)) / rate
@@ -62,7 +60,7 @@ class PlayHandTrajectory(SkillBehaviour):
         start = last = self.ctx.now()
         tick = 1.0 / rate  # until the first tick's length is known
         while (now := self.ctx.now()) - start < times[-1]:
-            commanded += (now - last) * velocity  # where the set-points went since the last tick
+            commanded += (now - last) * velocity  # where the set-points went since the last tick (closure)
             tick, last = (now - last) or tick, now
             ahead = min(now - start + tick, times[-1])
             target = np.array([np.interp(ahead, times, closure[:, j]) for j in range(len(span))])
@@ -70,10 +68,11 @@ class PlayHandTrajectory(SkillBehaviour):
             hand.set_velocity(velocity * span)
             self.feedback_message = f"at {now - start:.2f} s of {times[-1]:.2f} s"
             yield None
+        commanded += (self.ctx.now() - last) * velocity
         hand.stop()
         settled = self.ctx.now()
         while self.ctx.now() - settled < p.settle:
             yield None
         forces = np.linalg.norm(np.asarray(hand.tactile(), dtype=float), axis=1)
-        self.metrics = {"contact": float(forces.max()), "closure": float(closure[-1].mean())}
+        self.metrics = {"contact": float(forces.max()), "closure": float(commanded.mean())}
         return f"played {times[-1]:.1f} s of {len(span)} joints; strongest finger reading {forces.max():.2f}"

@@ -1,5 +1,5 @@
 # A reach-to-grasp planned in the AR10's synergy subspaces (thesis ch. 7) and executed on the simulated hand: the
-# forearm brings the open hand round the coffee can, plan_reach_to_grasp decodes the `grasp` type's latent
+# forearm brings the opened hand round the coffee can, plan_reach_to_grasp decodes the `grasp` type's latent
 # trajectory from the local back-constrained GP-LVMs of the three HMM phases and blends them (Eq. 7.6–7.9), the
 # hand plays the 5 s trajectory, and the forearm lifts the can; the fingertip sensors must still feel it.
 #   tactree run task_specs/reach_to_grasp_ar10.yaml [--var method=pca --var q=2]     # a baseline instead
@@ -15,6 +15,7 @@ vars:
 
 tree:
   sequence:
+    - {skill: open_hand, name: Open the hand, rate: 2.0}
     - {skill: reach, name: "Reach over the ${object}", to: object, object: "${object}", height: 10cm}
     - {skill: reach, name: "Lower the hand round the ${object}", to: object, object: "${object}", height: 0mm, speed: 0.15}
     - planner: plan_reach_to_grasp

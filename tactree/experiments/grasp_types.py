@@ -16,9 +16,10 @@ the object, and that contact posture, squeezed a little further (:data:`SQUEEZE`
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 from tactree.sim.grasp_rig import HAND_JOINTS, GraspObject, RigHand
+from tactree.sim.hands import AR10_GRASP_POINT
 
 __all__ = ["GraspType", "GRASP_TYPES", "SQUEEZE", "grasp_type"]
 
@@ -41,8 +42,6 @@ class GraspType:
     obj: GraspObject
     preshape: tuple[float, ...]
     targets: tuple[float, ...]
-    closing: tuple[str, ...] = field(default=())
-    """The digits that close on the object (the others go straight to their targets)."""
 
 
 def _ub(index: int, name: str, obj: GraspObject, fingers: tuple[str, ...], *, flex: tuple[float, float] = (1.5, 1.7),
@@ -64,8 +63,7 @@ def _ub(index: int, name: str, obj: GraspObject, fingers: tuple[str, ...], *, fl
         pre[f"{f}/abd"] = 1.3 * spreads[f]
         pre[f"{f}/mcp"], pre[f"{f}/pip"] = (-0.15, 0.05) if opening else (0.5 * mcp, 0.5 * pip)
     joints = HAND_JOINTS["ubhand"]
-    closing = tuple(fingers) + (("thumb",) if thumb is not None else ())
-    return GraspType(index, name, obj, tuple(pre[j] for j in joints), tuple(q[j] for j in joints), closing)
+    return GraspType(index, name, obj, tuple(pre[j] for j in joints), tuple(q[j] for j in joints))
 
 
 def _sphere(r: float, x: float, z: float, y: float = 0.0, mass: float = 0.1) -> GraspObject:
@@ -143,11 +141,9 @@ def _ar10(index: int, name: str, obj: GraspObject, fingers: tuple[str, ...], *, 
         else:
             q += [1.2, 1.0] if tuck else [0.0, 0.0]
             pre += [0.6, 0.5] if tuck else [0.0, 0.0]
-    return GraspType(index, name, obj, tuple(pre), tuple(q), fingers)
+    return GraspType(index, name, obj, tuple(pre), tuple(q))
 
 
-_GRASP_Y, _GRASP_Z = 0.046, 0.08
-"""Where the AR10's tripod closes, in its palm's frame [m] (:data:`~tactree.sim.hands.AR10_GRASP_POINT`)."""
 _UPRIGHT = (1.0, 0.0, 0.0, 0.0)
 """A cylinder's axis along the AR10's fingers: upright under a hand that points down."""
 _TRIPOD = ("thumb", "index", "middle")
@@ -156,7 +152,7 @@ _ALL_AR10 = ("thumb", "index", "middle", "ring", "little")
 
 def _ar10_at(depth: float) -> tuple[float, float, float]:
     """The object's centre ``depth`` past the grasp point along the fingers [m]."""
-    return (0.0, _GRASP_Y, _GRASP_Z + depth)
+    return (AR10_GRASP_POINT[0], AR10_GRASP_POINT[1], AR10_GRASP_POINT[2] + depth)
 
 
 _AR10: tuple[GraspType, ...] = (

@@ -31,9 +31,9 @@ import numpy as np
 from tactree.experiments.grasp_types import GRASP_TYPES, SQUEEZE, GraspType
 from tactree.planners.dtw import warp_onto
 from tactree.planners.minimum_jerk import minimum_jerk_share
-from tactree.sim.grasp_rig import HAND_JOINTS, GraspObject, RigHand, build_grasp_rig
+from tactree.sim.grasp_rig import HAND_JOINTS, GraspObject, RigHand, build_grasp_rig, joint_ranges
 
-__all__ = ["ReachToGraspSet", "generate", "final_posture", "demonstration", "RATE", "DURATION", "TRIALS", "TIMING",
+__all__ = ["ReachToGraspSet", "generate", "close_on", "final_posture", "demonstration", "RATE", "DURATION", "TRIALS", "TIMING",
            "GLOVE_NOISE", "PLACEMENT_SCATTER", "load_set"]
 
 RATE = 100.0
@@ -51,6 +51,8 @@ TIMING = {"duration": (4.3, 5.7), "aperture": (0.28, 0.40), "closing": (0.45, 0.
 """Trial-to-trial ranges (uniform) of the demonstrations' timing: the raw duration [s]; the end of the opening, the
 start and the end of the closing as shares of it; each digit's lag behind the one before it and a digit's last joint
 behind its first [s]; the preshape's amplitude."""
+_STOPPED_SHORT = 0.05
+"""How far short of its set-point a joint must have stopped to count as stopped by the object [rad]."""
 
 
 @dataclass(frozen=True)
@@ -65,6 +67,7 @@ class ReachToGraspSet:
     seed: int
 
     def save(self, path: Path) -> None:
+        """Write the set to ``path`` (``.npz``: the trajectories as float32, the rest as JSON)."""
         np.savez_compressed(path, trajectories=self.trajectories.astype(np.float32),
                             meta=np.array(json.dumps({"hand": self.hand, "joints": self.joints, "grasps": self.grasps,
                                                       "rate": self.rate, "seed": self.seed})))
@@ -78,33 +81,47 @@ def load_set(path: Path) -> ReachToGraspSet:
                                float(meta["rate"]), int(meta["seed"]))
 
 
-def final_posture(hand: RigHand, grasp: GraspType, rng: np.random.Generator) -> np.ndarray:
-    """The glove's final set-points for one trial of ``grasp`` [rad]: the posture where the hand, closing from the
-    preshape, came to rest on the object (standing within :data:`PLACEMENT_SCATTER` of its place), each joint that
-    stalled on it driven :data:`SQUEEZE` further."""
+def close_on(hand: RigHand, grasp: GraspType, rng: np.random.Generator) -> tuple[np.ndarray, set[str], np.ndarray]:
+    """Close the hand from ``grasp``'s preshape on its object, standing within :data:`PLACEMENT_SCATTER` of its place:
+    the joint angles where the hand came to rest [rad], the digits touching the object, and the joints' ranges."""
     at = np.asarray(grasp.obj.at) + rng.normal(0.0, PLACEMENT_SCATTER, 3)
     obj = GraspObject(grasp.obj.shape, grasp.obj.size, tuple(at), grasp.obj.quat, grasp.obj.mass, grasp.obj.friction)  # type: ignore[arg-type]
     rig = build_grasp_rig(hand, obj)
-    rig.place(np.asarray(grasp.preshape))
+    rig.place(np.clip(grasp.preshape, rig.ranges[:, 0], rig.ranges[:, 1]))
+    rest = rig.close(np.asarray(grasp.targets))
+    return rest, rig.contact()[1], rig.ranges
+
+
+def final_posture(hand: RigHand, grasp: GraspType, rng: np.random.Generator) -> np.ndarray:
+    """The glove's final set-points for one trial of ``grasp`` [rad]: where the hand came to rest on the object
+    (:func:`close_on`), each joint of a digit touching it that stopped short of its set-point driven
+    :data:`SQUEEZE` further toward it, within the joint's range."""
+    rest, touching, ranges = close_on(hand, grasp, rng)
     targets = np.asarray(grasp.targets)
-    rest = rig.close(targets)
-    stalled = targets - rest > 0.05
-    return np.where(stalled, np.minimum(rest + SQUEEZE[hand], targets + SQUEEZE[hand]), targets)
+    digit = [j.split("/")[0] for j in HAND_JOINTS[hand]]
+    short = np.array([d in touching for d in digit]) & (np.abs(targets - rest) > _STOPPED_SHORT)
+    final = np.where(short, rest + np.sign(targets - rest) * SQUEEZE[hand], targets)
+    return np.clip(final, ranges[:, 0], ranges[:, 1])
 
 
 def demonstration(hand: RigHand, grasp: GraspType, final: np.ndarray, rng: np.random.Generator, rate: float = RATE) -> np.ndarray:
     """One raw demonstration of ``grasp`` ending at ``final`` [rad], shape (samples, joints), with the timing of
-    :data:`TIMING` drawn from ``rng`` and the glove's noise."""
-    u = {k: rng.uniform(*v) for k, v in TIMING.items()}
+    :data:`TIMING` drawn from ``rng`` and the glove's noise. The preshape stays within the joints' ranges."""
+    u = {k: rng.uniform(*TIMING[k]) for k in ("duration", "aperture", "closing", "closed", "amplitude")}
     total = u["duration"]
     joints = HAND_JOINTS[hand]
-    per_digit = 2 if hand == "ar10" else 3
+    digits = list(dict.fromkeys(j.split("/")[0] for j in joints))
+    per_digit = len(joints) // len(digits)
+    # the thumb first, each digit after the one before it; a digit's last joint after its first
+    digit_lag = np.concatenate([[0.0], np.cumsum(rng.uniform(*TIMING["finger_lag"], len(digits) - 1))])
+    distal_lag = rng.uniform(*TIMING["distal_lag"], len(digits))
+    ranges = joint_ranges(hand)
     t = np.arange(int(round(total * rate))) / rate
-    pre = np.asarray(grasp.preshape) * u["amplitude"]
+    pre = np.clip(np.asarray(grasp.preshape) * u["amplitude"], ranges[:, 0], ranges[:, 1])
     out = np.zeros((len(t), len(joints)))
     for j in range(len(joints)):
-        digit, k = divmod(j, per_digit)
-        lag = digit * rng.uniform(*TIMING["finger_lag"]) + (rng.uniform(*TIMING["distal_lag"]) if k == per_digit - 1 else 0.0)
+        d, k = divmod(j, per_digit)
+        lag = digit_lag[d] + (distal_lag[d] if k == per_digit - 1 else 0.0)
         open_end = u["aperture"] * total + lag / 2
         close_start, close_end = u["closing"] * total + lag, u["closed"] * total + lag
         out[:, j] = pre[j] * minimum_jerk_share(t / open_end) + (final[j] - pre[j]) * minimum_jerk_share(
@@ -139,6 +156,7 @@ def generate(hand: RigHand, seed: int = 0, trials: int = TRIALS, grasps: tuple[s
 
 
 def main(argv: list[str] | None = None) -> None:
+    """The command line: generate one hand's set and write it."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("hand", choices=sorted(GRASP_TYPES))
     parser.add_argument("out", type=Path)

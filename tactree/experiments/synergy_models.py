@@ -11,20 +11,12 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-import numpy as np
-
 from tactree.experiments.reach_to_grasp_data import ReachToGraspSet, generate
 from tactree.planners.local_synergy import SynergyLibrary, fit_library
 from tactree.planners.reach_to_grasp import LIBRARY_DIR
-from tactree.sim.grasp_rig import HAND_JOINTS, GraspObject, RigHand, build_grasp_rig
+from tactree.sim.grasp_rig import HAND_JOINTS, joint_ranges
 
-__all__ = ["joint_ranges", "train", "main"]
-
-
-def joint_ranges(hand: RigHand) -> np.ndarray:
-    """Each actuated joint's range in the hand's model [rad], shape (joints, 2)."""
-    rig = build_grasp_rig(hand, GraspObject("sphere", (0.01,), (0.0, 0.0, 0.5)))
-    return np.array([rig.model.jnt_range[rig.model.joint(j).id] for j in HAND_JOINTS[hand]])
+__all__ = ["train", "main"]
 
 
 def train(data: ReachToGraspSet, seed: int = 0) -> SynergyLibrary:
@@ -33,6 +25,7 @@ def train(data: ReachToGraspSet, seed: int = 0) -> SynergyLibrary:
 
 
 def main(argv: list[str] | None = None) -> None:
+    """The command line: retrain the named hands' libraries (default: both) into ``--out``."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("hands", nargs="*", metavar="HAND", help=f"one of {', '.join(HAND_JOINTS)} (default: both)")
     parser.add_argument("--out", type=Path, default=LIBRARY_DIR)

@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from scipy.ndimage import gaussian_filter1d
 
 from tactree.planners.phase_blending import blend, gaussian_kernel, smoothed_weights
 
@@ -34,6 +35,15 @@ def test_the_weights_follow_the_posterior_and_cross_fade_at_its_switch() -> None
     assert 0.3 < w[120, 0] < 0.7, "at the switch the two states share the weight"
     assert np.all(np.diff(w[:, 0]) <= 1e-12), "the fade is monotone"
     assert np.argmax(w[100]) == 0 and np.argmax(w[140]) == 1
+
+
+def test_the_ends_are_padded_with_their_own_values() -> None:
+    t = np.linspace(0.0, 1.0, 60)
+    gamma = np.stack([1.0 - t, t], axis=1)  # a ramp running into both ends
+    w = smoothed_weights(gamma, sigma=4.0, radius=12)
+    expected = gaussian_filter1d(gamma, 4.0, axis=0, mode="nearest", truncate=3.0)
+    np.testing.assert_allclose(w, expected / expected.sum(axis=1, keepdims=True), atol=1e-8)
+    assert w[0, 0] > 0.97, "zero padding would pull the first weight down"
 
 
 def test_without_smoothing_the_weights_are_the_posteriors() -> None:

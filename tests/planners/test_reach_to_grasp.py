@@ -9,6 +9,7 @@ from pydantic import ValidationError
 
 import tactree
 from tactree.errors import SpecError
+from tactree.planners.local_synergy import SynergyLibrary
 from tactree.planners.reach_to_grasp import LIBRARY_DIR, PlanReachToGraspParams, library, plan_reach_to_grasp
 
 
@@ -24,14 +25,20 @@ def test_each_shipped_library_plans_every_type_with_every_method(hand: str, join
     result = plan_reach_to_grasp(PlanReachToGraspParams(hand=hand, grasp=lib.grasps[0]), None)  # type: ignore[arg-type]
     trajectory, closure = np.asarray(result["trajectory"]), np.asarray(result["closure"])
     assert trajectory.shape == closure.shape == (500, joints) and result["rate"] == 100.0
-    assert np.all((closure >= 0) & (closure <= 1))
+    assert np.all(trajectory >= lib.ranges[:, 0] - 0.05) and np.all(trajectory <= lib.ranges[:, 1] + 0.05), \
+        "the plan stays within the joints' ranges, but for the synergy model's small errors"
+    np.testing.assert_allclose(closure, lib.closure(trajectory), atol=1e-4)
     assert np.abs(trajectory[0]).max() < 0.1, "a reach-to-grasp starts from the open hand"
     assert result["planning_ms"] < 500
 
 
-def test_an_unknown_grasp_or_a_missing_library_is_named() -> None:
+def test_an_unknown_grasp_model_or_library_is_named(tmp_path) -> None:
+    lib = library(LIBRARY_DIR / "ar10.npz")
+    SynergyLibrary(lib.hand, lib.joints, lib.ranges, lib.rate, lib.grasps, {("pca", 3): lib.model("pca", 3)}).save(tmp_path / "small.npz")
     with pytest.raises(ValidationError, match="the ar10 has no grasp type `teapot` \\(it has moka_funnel, jar_lid"):
         PlanReachToGraspParams(hand="ar10", grasp="teapot")
+    with pytest.raises(ValidationError, match="no gplvm model at q = 3"):
+        PlanReachToGraspParams(hand="ar10", grasp="cup", method="gplvm", library=str(tmp_path / "small.npz"))
     with pytest.raises(ValidationError, match="no synergy library at .*nowhere.npz"):
         PlanReachToGraspParams(hand="ar10", grasp="cup", library="nowhere.npz")
 

@@ -23,7 +23,9 @@ def test_the_ubhand_has_fifteen_actuated_joints_three_per_digit() -> None:
     rig = build_grasp_rig("ubhand", GraspObject("sphere", (0.01,), (0.0, 0.0, 0.3)))
     assert len(JOINTS) == 15 and rig.model.nu == 15
     assert [j.split("/")[0] for j in JOINTS] == [d for d in ("thumb", "index", "middle", "ring", "little") for _ in range(3)]
-    assert HAND_JOINTS["ar10"] == tuple(f"{f}/j{k}" for f in ("thumb", "index", "middle", "ring", "little") for k in range(2))
+    ar10 = build_grasp_rig("ar10", GraspObject("sphere", (0.01,), (0.0, 0.3, 0.0)))
+    assert ar10.model.nu == len(HAND_JOINTS["ar10"]) == 10
+    np.testing.assert_allclose(ar10.ranges, np.tile([[0.0, 1.4], [0.0, 1.2]], (5, 1)))
 
 
 def test_the_distal_joint_follows_the_middle_one_through_the_tendon_coupling() -> None:
@@ -52,6 +54,17 @@ def test_an_open_hand_drops_the_object_once_its_weight_comes_on() -> None:
     rig = build_grasp_rig("ubhand", GraspObject("cylinder", (0.02, 0.06), (0.07, 0.0, 0.03), quat=ACROSS, mass=0.15))
     outcome = rig.hold_test()
     assert not outcome.held and outcome.drift_mm > 50 and outcome.digits == 0
+
+
+def test_a_rig_used_again_starts_with_its_object_waiting_again() -> None:
+    rig = build_grasp_rig("ubhand", GraspObject("cylinder", (0.02, 0.06), (0.07, 0.0, 0.03), quat=ACROSS, mass=0.15))
+    wrap = np.linspace(np.zeros(15), wrap_targets(), 150)
+    first = rig.execute(wrap, rate=100.0)
+    dropped = rig.hold_test()  # already held: the object stays released until the rig is placed again
+    second = rig.execute(wrap, rate=100.0)
+    assert first.held and dropped.held and second.held
+    assert second.drift_mm == pytest.approx(first.drift_mm, abs=0.5)
+    assert rig.execute(np.zeros((50, 15)), rate=100.0).drift_mm > 50, "an open hand drops it again, from where it waited"
 
 
 def test_a_played_trajectory_ends_at_its_last_posture() -> None:

@@ -4,8 +4,11 @@ truth; a plan for another hand or no plan at all fails naming the node."""
 
 from __future__ import annotations
 
+import numpy as np
+
 import tactree
 from tactree.backend_factory import create_backend
+from tactree.planners.reach_to_grasp import PlanReachToGraspParams, plan_reach_to_grasp
 from tests.conftest import TASK_SPECS
 
 
@@ -17,6 +20,8 @@ def test_the_shipped_spec_plans_closes_on_and_lifts_the_coffee_can() -> None:
     truth = backend.truth.audit()["objects"]["coffee_can"]
     assert truth["lifted"] and not truth["slipped"], truth
     assert result.metrics["Close on the coffee_can"]["contact"] > 0.2
+    plan = np.clip(plan_reach_to_grasp(PlanReachToGraspParams(hand="ar10", grasp="coffee_can"), None)["closure"], 0.0, 1.0)  # type: ignore[arg-type]
+    np.testing.assert_allclose(backend.hands["hand"].rig.closure(), plan[-1], atol=0.02)  # the set-points followed the plan
 
 
 def test_a_plan_for_the_ub_hand_does_not_play_on_the_ar10(write_spec) -> None:

@@ -72,9 +72,9 @@ SUCCESS_CASES = {
 
 NEEDS_A_HELD_PART = {"insert_connector"}
 """Skills that start from what an earlier skill left (a connector in the gripper); tested in a sequence below."""
-NEEDS_A_HAND = {"grasp_hmm_gain", "gmr_motion", "reach", "turn", "open_hand", "free_hand"}
+NEEDS_A_HAND = {"grasp_hmm_gain", "gmr_motion", "reach", "turn", "open_hand", "free_hand", "play_hand_trajectory"}
 """Skills of a hand cell, which only ``sim`` has; tested there (``tests/skills/test_grasp_hmm_gain.py``,
-``tests/skills/test_gmr_motion.py``, ``tests/skills/test_reach.py``)."""
+``tests/skills/test_gmr_motion.py``, ``tests/skills/test_reach.py``, ``tests/skills/test_play_hand_trajectory.py``)."""
 NEEDS_CORDS = {"attach_cords", "follow_path"}
 """Skills of a cord cell, which only ``sim`` has; tested there (``tests/skills/test_follow_path.py``)."""
 

@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 from tactree.experiments.grasp_types import GRASP_TYPES, SQUEEZE, grasp_type
-from tactree.experiments.reach_to_grasp_data import RATE, demonstration, final_posture, generate, load_set
-from tactree.sim.grasp_rig import HAND_JOINTS
+from tactree.experiments.reach_to_grasp_data import RATE, close_on, demonstration, final_posture, generate, load_set
+from tactree.sim.grasp_rig import HAND_JOINTS, joint_ranges
 
 
 def test_the_tables_have_31_ub_hand_types_and_10_coffee_grasps() -> None:
@@ -24,14 +24,17 @@ def test_the_tables_have_31_ub_hand_types_and_10_coffee_grasps() -> None:
 
 def test_the_final_posture_stops_on_the_object_and_squeezes_past_contact() -> None:
     grasp = grasp_type("ubhand", "medium_wrap")
-    final = final_posture("ubhand", grasp, np.random.default_rng(0))
+    rest, touching, ranges = close_on("ubhand", grasp, np.random.default_rng(0))
+    final = final_posture("ubhand", grasp, np.random.default_rng(0))  # the same draw: the same closing
     targets = np.asarray(grasp.targets)
     joints = HAND_JOINTS["ubhand"]
     pips = [joints.index(f"{f}/pip") for f in ("index", "middle", "ring", "little")]
-    assert np.all(final[pips] < targets[pips]), "the cylinder stops the fingers before their set-points"
+    assert {"index", "middle", "ring", "little", "thumb"} <= touching
+    assert np.all(rest[pips] < targets[pips] - 0.1), "the cylinder stops the fingers before their set-points"
+    np.testing.assert_allclose(final[pips], np.minimum(rest[pips] + SQUEEZE["ubhand"], ranges[pips, 1]))
+    assert np.all((final >= ranges[:, 0]) & (final <= ranges[:, 1]))
     again = final_posture("ubhand", grasp, np.random.default_rng(1))
     assert not np.allclose(final, again), "the object stands a little differently in each trial"
-    assert SQUEEZE["ubhand"] > 0
 
 
 def test_a_demonstration_opens_to_its_preshape_then_closes_thumb_first() -> None:
@@ -45,9 +48,16 @@ def test_a_demonstration_opens_to_its_preshape_then_closes_thumb_first() -> None
     mcp = joints.index("index/mcp")
     assert demo[:, mcp].min() < -0.1, "the index opens past straight to the maximum aperture before it closes"
 
+    plateau = int(0.42 * len(demo))  # after the opening, before the closing (TIMING)
+
     def half_closed(j: int) -> int:
-        return int(np.argmax(demo[:, j] > (demo[:, j].min() + final[j]) / 2))
-    assert half_closed(joints.index("thumb/mcp")) < half_closed(joints.index("little/mcp"))
+        level = (demo[plateau - 5:plateau + 5, j].mean() + final[j]) / 2
+        return plateau + int(np.argmax((demo[plateau:, j] - level) * np.sign(final[j] - level) > 0))
+    order = [half_closed(joints.index(j)) for j in ("thumb/rot", "index/mcp", "middle/mcp", "ring/mcp", "little/mcp")]
+    assert order == sorted(order), f"each digit closes after the one before it: {order}"
+    assert half_closed(joints.index("index/mcp")) < half_closed(joints.index("index/pip")), "a digit's last joint lags its first"
+    ranges = joint_ranges("ubhand")
+    assert np.all(demo.min(axis=0) >= ranges[:, 0] - 0.02) and np.all(demo.max(axis=0) <= ranges[:, 1] + 0.02)
 
 
 def test_a_set_is_aligned_to_5_s_at_100_hz_and_survives_its_file(tmp_path) -> None:
