@@ -11,9 +11,11 @@ For each hand its data set is generated anew with the seed the shipped library w
 * **executed grasps** (beyond the thesis): each type's planned trajectory (``plan_reach_to_grasp``'s) played on the
   hand in MuJoCo over the type's object, and the object's weight switched on: held or not, by physics; the
   demonstrations' mean trajectory is the reference;
-* **training time** per local model (as recorded at training) and **planning time** per call.
+* **training time** per local model (as recorded at training) and **planning time** per call;
+* ``task_specs/reach_to_grasp_ar10.yaml`` with every method, by the tree's verdict and the ground truth;
+* with ``--held-out``, every method retrained on four of each type's trials and tested on the fifth.
 
-    .venv/bin/python bench/reach_to_grasp.py [--json OUT] [--hands ubhand ar10]     # ≈ 75 s on one core
+    .venv/bin/python bench/reach_to_grasp.py [--json OUT] [--hands ubhand ar10] [--held-out]   # ≈ 2 min (+ 6 held out)
 """
 
 from __future__ import annotations
@@ -26,12 +28,13 @@ from pathlib import Path
 import numpy as np
 
 import tactree
+from tactree.backend_factory import create_backend
 from tactree.context import RunContext
 from tactree.experiments.grasp_types import GRASP_TYPES
 from tactree.experiments.reach_to_grasp_data import generate
-from tactree.planners.local_synergy import LATENT_DIMS, METHODS, SynergyLibrary
+from tactree.planners.local_synergy import LATENT_DIMS, METHODS, SynergyLibrary, fit_library
 from tactree.planners.reach_to_grasp import LIBRARY_DIR, PlanReachToGraspParams, library, plan_reach_to_grasp
-from tactree.sim.grasp_rig import build_grasp_rig
+from tactree.sim.grasp_rig import build_grasp_rig, joint_ranges
 from tactree.sim.hand_backend import HandBackend
 
 SPECS = Path(__file__).resolve().parent.parent / "task_specs"
@@ -116,6 +119,36 @@ def executed(hand: str, lib: SynergyLibrary, data: np.ndarray) -> dict[str, dict
     return out
 
 
+def in_the_tree(seeds: int = 3) -> dict[str, dict[str, object]]:
+    """``task_specs/reach_to_grasp_ar10.yaml`` run with every method and q on the wearable AR10, ``seeds`` runs each
+    (the can stands a little differently per seed): how many the tree calls SUCCESS, and how many the simulator's
+    ground truth has the can lifted without slipping."""
+    out = {}
+    for method in METHODS:
+        for q in LATENT_DIMS:
+            verdicts, lifted = [], []
+            for seed in range(seeds):
+                spec = tactree.load(SPECS / "reach_to_grasp_ar10.yaml", overrides={"method": method, "q": str(q)})
+                backend = create_backend("sim", spec, seed)
+                verdicts.append(tactree.run(spec, backend, seed=seed, rate=100.0).status == "SUCCESS")
+                truth = backend.truth.audit()["objects"]["coffee_can"]
+                lifted.append(bool(truth["lifted"] and not truth["slipped"]))
+            out[f"{method} q{q}"] = {"success": sum(verdicts), "lifted": sum(lifted), "runs": seeds}
+    return out
+
+
+def held_out(hand: str, data: np.ndarray, joints: tuple[str, ...], grasps: tuple[str, ...], rate: float) -> dict[str, dict[str, float]]:
+    """Every method retrained on trials 1–4 of each type and tested on trial 5, which it never saw: the final-pose
+    and the whole-trajectory RMSE on the held-out trials [rad]."""
+    lib = fit_library(hand, joints, joint_ranges(hand), data[:, :-1], grasps, rate)  # type: ignore[arg-type]
+    out: dict[str, dict[str, float]] = {}
+    for (method, q), model in lib.models.items():
+        rebuilt = np.stack([model.reconstruct(grasp[-1]) for grasp in data])
+        out[f"{method} q{q}"] = {"final": float(np.mean(rmse(rebuilt[:, -1], data[:, -1, -1]))),
+                                 "trajectory": float(np.sqrt(np.mean((rebuilt - data[:, -1]) ** 2)))}
+    return out
+
+
 def training_seconds(lib: SynergyLibrary) -> dict[str, list[float]]:
     """Each GP-LVM's recorded training time [s], per model."""
     return {f"{m} q{q}": [round(float(c.info["seconds"]), 1) for c in model.codecs]
@@ -127,8 +160,10 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--json", type=Path)
     parser.add_argument("--hands", nargs="*", default=["ubhand", "ar10"])
+    parser.add_argument("--held-out", action="store_true", help="also retrain every method on 4 of each type's 5 trials "
+                        "and test it on the fifth (≈ 3 min per hand)")
     args = parser.parse_args()
-    report = {}
+    report: dict[str, dict] = {}
     for hand in args.hands:
         lib = library(LIBRARY_DIR / f"{hand}.npz")
         data = generate(hand, int(lib.info.get("seed", 0))).trajectories  # type: ignore[arg-type]
@@ -164,6 +199,17 @@ def main() -> None:
         print(f"planning per call: {ex['planning_ms']}")
         secs = [s for v in report[hand]["training_seconds"].values() for s in v]
         print(f"training per GP-LVM: median {np.median(secs):.1f} s, max {max(secs):.1f} s")
+        if args.held_out:
+            generated = generate(hand, int(lib.info.get("seed", 0)))  # type: ignore[arg-type]
+            report[hand]["held_out"] = rows = held_out(hand, generated.trajectories, generated.joints, generated.grasps, generated.rate)
+            print("held out (trained on trials 1–4, tested on trial 5): final-pose / whole-trajectory RMSE [rad]")
+            for key, row in rows.items():
+                print(f"  {key:14s} {row['final']:.4f}  {row['trajectory']:.4f}")
+    if "ar10" in args.hands:
+        report["in_the_tree"] = runs = in_the_tree()
+        print("\nreach_to_grasp_ar10.yaml per method (3 seeds): tree SUCCESS / can lifted without slipping (ground truth)")
+        for key, row in runs.items():
+            print(f"  {key:14s} {row['success']} / {row['runs']}   {row['lifted']} / {row['runs']}")
     if args.json:
         args.json.write_text(json.dumps(report, indent=1, default=float))
 

@@ -55,6 +55,8 @@ __all__ = ["Ros2Backend", "CONNECT_TIMEOUT", "CONTROLLER_PERIOD"]
 CONNECT_TIMEOUT = 15.0
 """Longest wait [s, wall] for a cell to appear on the ROS 2 graph when the run starts (``TACTREE_ROS2_CONNECT_TIMEOUT``
 replaces it)."""
+REAL_CELL_GRACE = 2.0
+"""How long a cell's ``/clock`` must be heard with no step service before the cell counts as real [s, wall]."""
 RESET_TIMEOUT = 300.0
 """Longest wait [s, wall] for a simulated cell to rebuild itself (it lets its wires settle for 3 s of physics)."""
 CONTROLLER_PERIOD = 0.002
@@ -142,12 +144,19 @@ class Ros2Backend(CommandLedger):
 
     # -- connection ----------------------------------------------------------------
     def _connect(self, timeout: float) -> bool:
-        """Wait for a cell: a simulated one (its step service) or a real one (``/clock``); True for the first."""
+        """Wait for a cell: a simulated one (its step service) or a real one (``/clock``); True for the first.
+
+        A simulated cell publishes ``/clock`` too, and under load its clock can be heard before its step service is
+        discovered: a cell counts as real only once its clock has been heard for :data:`REAL_CELL_GRACE` with no step
+        service, so that a simulated one is not run paced (on its clock, dropping ticks when slow)."""
         end = time.monotonic() + timeout
+        heard: float | None = None
         while time.monotonic() < end:
             if self._stepper.service_is_ready():
                 return True
-            if not math.isnan(self._clock_seen):
+            if heard is None and not math.isnan(self._clock_seen):
+                heard = time.monotonic()
+            if heard is not None and time.monotonic() - heard >= REAL_CELL_GRACE:
                 return False
             self.executor.spin_once(timeout_sec=0.05)
         raise BackendError(f"no ROS 2 cell answered within {timeout:g} s: no {rn.STEP_WORLD} service and no {rn.CLOCK} "

@@ -191,6 +191,8 @@ def test_route_pushes_the_wires_into_the_first_clip_and_a_resumed_route_sees_the
     assert result.commands_left_after_halt == 0
 
 
+# the whole line takes half a minute; the first clip (above) is the default suite's short version
+@pytest.mark.slow
 def test_route_lays_the_wires_in_every_clip_of_the_line(tmp_path: Path) -> None:
     """The whole LU11 line, four clips 4–8 cm apart, with the wires' stiffness and friction drawn as bench/routing.py
     draws them: R succeeds and every clip retains all three wires. R does not succeed on every draw (the bench measures

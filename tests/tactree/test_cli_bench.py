@@ -70,6 +70,8 @@ def test_a_local_campaign_exits_0_and_writes_the_json(write_spec: WriteSpec, tmp
     assert len(list((tmp_path / "logs").glob("trial-*.mcap"))) == 2
 
 
+# six campaign trials; campaigns/test_merge.py checks the merge itself in the default suite
+@pytest.mark.slow
 def test_slices_merged_give_the_campaign_run_at_once(write_spec: WriteSpec, tmp_path: Path) -> None:
     """Trials depend only on their seeds: two slices (seeds 0–1 and 2) added up by ``bench-merge`` are the
     three-trial campaign, trial by trial."""

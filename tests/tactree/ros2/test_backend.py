@@ -6,7 +6,9 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
+import time
 from pathlib import Path
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
@@ -128,3 +130,31 @@ def test_the_served_cell_draws_the_faults_and_seed_the_run_asks_for(bridge: Brid
         assert served != fault_draw_json(SimBackend(spec.cell, faults, 4).sample)  # type: ignore[arg-type]
     finally:
         local.close()
+
+
+class _SlowService:
+    """A step service discovered only after ``after`` seconds (discovery lagging under load)."""
+
+    def __init__(self, after: float | None) -> None:
+        self.ready_at = None if after is None else time.monotonic() + after
+
+    def service_is_ready(self) -> bool:
+        return self.ready_at is not None and time.monotonic() >= self.ready_at
+
+
+def _connecting(after: float | None):
+    from tactree.ros2.backend import Ros2Backend
+
+    backend = object.__new__(Ros2Backend)
+    backend._stepper, backend._clock_seen = _SlowService(after), 0.0  # its /clock is heard at once
+    backend.executor = SimpleNamespace(spin_once=lambda timeout_sec: time.sleep(timeout_sec))
+    return backend
+
+
+def test_a_simulated_cell_heard_by_its_clock_first_still_runs_in_lock_step() -> None:
+    from tactree.ros2.backend import REAL_CELL_GRACE
+
+    assert _connecting(after=0.5)._connect(5.0) is True
+    started = time.monotonic()
+    assert _connecting(after=None)._connect(5.0) is False, "a clock and no step service is a real cell"
+    assert time.monotonic() - started >= REAL_CELL_GRACE
