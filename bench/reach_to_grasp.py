@@ -32,6 +32,7 @@ from tactree.backend_factory import create_backend
 from tactree.context import RunContext
 from tactree.experiments.grasp_types import GRASP_TYPES
 from tactree.experiments.reach_to_grasp_data import generate
+from tactree.experiments.synergy_models import HIDDEN
 from tactree.planners.local_synergy import LATENT_DIMS, METHODS, SynergyLibrary, fit_library
 from tactree.planners.reach_to_grasp import LIBRARY_DIR, PlanReachToGraspParams, library, plan_reach_to_grasp
 from tactree.sim.grasp_rig import build_grasp_rig, joint_ranges
@@ -44,6 +45,8 @@ TRAJECTORY_GRASPS = {"ubhand": ("tripod", "quadpod"), "ar10": ("moka_funnel", "j
 three of Fig. 7.9."""
 BIN = 0.5
 """Width of a per-time-step figure's time bins [s]."""
+PLAN_REPEATS = 5
+"""Planning calls timed per grasp type and method."""
 
 
 def rmse(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -94,16 +97,17 @@ def executed(hand: str, lib: SynergyLibrary, data: np.ndarray) -> dict[str, dict
     types = {g.name: g for g in GRASP_TYPES[hand]}
     plans: dict[str, dict[str, np.ndarray]] = {"demonstrated": {g: data[i].mean(axis=0) for i, g in enumerate(lib.grasps)}}
     ctx = RunContext(HandBackend(tactree.load(SPECS / "reach_to_grasp_ar10.yaml").cell, seed=0))  # the spec's own cell
-    timings = []
+    timings: dict[str, list[float]] = {}
     for method in METHODS:
         for q in LATENT_DIMS:
             key = f"{method} q{q}"
             plans[key] = {}
             for g in lib.grasps:
                 params = PlanReachToGraspParams(hand=hand, grasp=g, latent_dim=q, method=method)  # type: ignore[arg-type]
-                started = time.perf_counter()
-                result = plan_reach_to_grasp(params, ctx)
-                timings.append(time.perf_counter() - started)
+                for _ in range(PLAN_REPEATS):
+                    started = time.perf_counter()
+                    result = plan_reach_to_grasp(params, ctx)
+                    timings.setdefault(key, []).append(time.perf_counter() - started)
                 plans[key][g] = np.asarray(result["trajectory"])
     out: dict[str, dict[str, object]] = {}
     for key, by_grasp in plans.items():
@@ -113,9 +117,8 @@ def executed(hand: str, lib: SynergyLibrary, data: np.ndarray) -> dict[str, dict
                     "drift_mm": round(float(np.median([o.drift_mm for o in outcomes.values()])), 2),
                     "pushed_mm": round(float(np.mean([o.pushed_mm for o in outcomes.values()])), 2),
                     "contact_at": {g: o.contact_at for g, o in outcomes.items()}}
-    out["planning_ms"] = {"median": round(float(np.median(timings)) * 1e3, 2), "p95": round(float(np.percentile(timings, 95)) * 1e3, 2),
-                          "max": round(float(np.max(timings)) * 1e3, 2),
-                          "calls": len(timings)}
+    out["planning_ms"] = {key: {"median": round(float(np.median(t)) * 1e3, 2), "max": round(float(np.max(t)) * 1e3, 2), "calls": len(t)}
+                          for key, t in timings.items()}
     return out
 
 
@@ -138,9 +141,9 @@ def in_the_tree(seeds: int = 3) -> dict[str, dict[str, object]]:
 
 
 def held_out(hand: str, data: np.ndarray, joints: tuple[str, ...], grasps: tuple[str, ...], rate: float) -> dict[str, dict[str, float]]:
-    """Every method retrained on trials 1–4 of each type and tested on trial 5, which it never saw: the final-pose
-    and the whole-trajectory RMSE on the held-out trials [rad]."""
-    lib = fit_library(hand, joints, joint_ranges(hand), data[:, :-1], grasps, rate)  # type: ignore[arg-type]
+    """Every method retrained on trials 1–4 of each type and tested on trial 5, which it never saw, the GP-LVMs with
+    the shipped libraries' encoder size: the final-pose and the whole-trajectory RMSE on the held-out trials [rad]."""
+    lib = fit_library(hand, joints, joint_ranges(hand), data[:, :-1], grasps, rate, gplvm={"hidden": HIDDEN[hand]})  # type: ignore[arg-type]
     out: dict[str, dict[str, float]] = {}
     for (method, q), model in lib.models.items():
         rebuilt = np.stack([model.reconstruct(grasp[-1]) for grasp in data])
@@ -196,7 +199,7 @@ def main() -> None:
                         if row["contact_at"].get(g) is not None and reference[g] is not None]
                 print(f"  {key:14s} {len(row['held']):2d} / {row['n']}  {row['force']:6.2f}  {row['drift_mm']:7.2f}  "
                       f"{row['pushed_mm']:6.2f}  {np.mean(lead) if lead else float('nan'):.3f}")
-        print(f"planning per call: {ex['planning_ms']}")
+        print("planning per call [ms]: " + ", ".join(f"{k} {v['median']:.1f} (max {v['max']:.1f})" for k, v in ex["planning_ms"].items()))
         secs = [s for v in report[hand]["training_seconds"].values() for s in v]
         print(f"training per GP-LVM: median {np.median(secs):.1f} s, max {max(secs):.1f} s")
         if args.held_out:

@@ -16,12 +16,18 @@ from tactree.planners.local_synergy import SynergyLibrary, fit_library
 from tactree.planners.reach_to_grasp import LIBRARY_DIR
 from tactree.sim.grasp_rig import HAND_JOINTS, joint_ranges
 
-__all__ = ["train", "main"]
+__all__ = ["train", "main", "HIDDEN"]
+
+HIDDEN = {"ar10": 16, "ubhand": 8}
+"""Hidden units per tanh layer of each hand's GP-LVM encoders (Eq. 7.5), which the thesis does not give: the size
+with the lowest whole-trajectory RMSE on held-out trials in ``bench/synergy_encoder_sweep.py`` (8, 16 or 32; the
+AR10's 40 training demonstrations overfit a larger one)."""
 
 
 def train(data: ReachToGraspSet, seed: int = 0) -> SynergyLibrary:
-    """Every method at q = 2 and 3 fitted on ``data``."""
-    return fit_library(data.hand, data.joints, joint_ranges(data.hand), data.trajectories, data.grasps, data.rate, seed=seed)  # type: ignore[arg-type]
+    """Every method at q = 2 and 3 fitted on ``data``, the GP-LVMs with the hand's :data:`HIDDEN` encoder."""
+    return fit_library(data.hand, data.joints, joint_ranges(data.hand), data.trajectories, data.grasps, data.rate,  # type: ignore[arg-type]
+                       seed=seed, gplvm={"hidden": HIDDEN[data.hand]})
 
 
 def main(argv: list[str] | None = None) -> None:
