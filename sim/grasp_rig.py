@@ -106,7 +106,7 @@ class GraspRig:
         return self._range.copy()
 
     def reset_object(self) -> None:
-        """Put the object back where it waits, weightless on its suspension (as :meth:`hold_test` found it)."""
+        """Put the object back where it waits, weightless on its suspension, as it was before :meth:`hold_test` let it go."""
         self.model.body_gravcomp[self._body], stiffness = self._waiting[0], self._waiting[1]
         self.model.jnt_stiffness[self._slides] = stiffness
         for j in self._object_joints:
@@ -202,7 +202,7 @@ class GraspRig:
         return GraspOutcome(held.held, held.drift_mm, held.force, held.digits, round(pushed * 1e3, 2), touched)
 
     def _couple(self) -> None:
-        """Settle the coupled joints onto their drivers after :meth:`place` (one solver pass a little way)."""
+        """Let the coupled joints settle onto their drivers after :meth:`place` (50 physics steps)."""
         for _ in range(50):
             mujoco.mj_step(self.model, self.data)
 
