@@ -16,12 +16,13 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from functools import cache
 from typing import Literal
 
 import mujoco
 import numpy as np
 
-from tactree.sim.hands import FINGERS, add_ar10, hand_spec
+from tactree.sim.hands import FINGERS, add_ar10, hand_spec, step_physics
 from tactree.sim.ubhand import DIGITS, JOINTS, add_ubhand
 
 __all__ = ["GraspRig", "GraspObject", "GraspOutcome", "HAND_JOINTS", "HELD_WITHIN", "HOLD_TIME", "RigHand", "build_grasp_rig",
@@ -134,8 +135,7 @@ class GraspRig:
 
     def step(self, duration: float) -> None:
         """Advance the physics by ``duration`` [s]."""
-        for _ in range(max(1, int(round(duration / self.model.opt.timestep)))):
-            mujoco.mj_step(self.model, self.data)
+        step_physics(self.model, self.data, duration)
 
     def close(self, targets: np.ndarray, duration: float = 1.5) -> np.ndarray:
         """Drive the servos to ``targets`` and let the fingers stall where they meet the object (at most
@@ -236,5 +236,10 @@ def build_grasp_rig(hand: RigHand, obj: GraspObject) -> GraspRig:
 
 
 def joint_ranges(hand: RigHand) -> np.ndarray:
-    """Each actuated joint's range in ``hand``'s model [rad], shape (joints, 2)."""
+    """Each actuated joint's range in ``hand``'s model [rad], shape (joints, 2) (the model is built once per hand)."""
+    return _ranges(hand).copy()
+
+
+@cache
+def _ranges(hand: RigHand) -> np.ndarray:
     return build_grasp_rig(hand, GraspObject("sphere", (0.01,), (0.0, 0.0, 0.5))).ranges

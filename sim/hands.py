@@ -26,7 +26,7 @@ import numpy as np
 
 from tactree.cell import GRIPPER_PAD_TAXELS, SENSED, HandKind, features_of
 
-__all__ = ["HandRig", "build_hand", "hand_spec", "add_gripper", "add_ar10", "AR10_GRASP_POINT", "GRIPPER_PAD_HEIGHT", "joint_fingers", "FINGERS", "AR10_OPEN", "AR10_CLOSED", "GRIPPER_OPEN", "GRIPPER_CLOSED",
+__all__ = ["HandRig", "build_hand", "hand_spec", "step_physics", "add_gripper", "add_ar10", "AR10_GRASP_POINT", "GRIPPER_PAD_HEIGHT", "joint_fingers", "FINGERS", "AR10_OPEN", "AR10_CLOSED", "GRIPPER_OPEN", "GRIPPER_CLOSED",
            "SENSOR_RANGE", "FORCE_NOISE", "TAXEL_NOISE", "PAD_NORMAL", "PAD_PITCH"]
 
 AR10_OPEN, AR10_CLOSED = 7900.0, 2500.0
@@ -168,8 +168,7 @@ class HandRig:
 
     def step(self, dt: float) -> None:
         """Advance the physics by ``dt`` [s]."""
-        for _ in range(max(1, int(round(dt / self.model.opt.timestep)))):
-            mujoco.mj_step(self.model, self.data)
+        step_physics(self.model, self.data, dt)
 
     def tactile(self, rng: np.random.Generator | None = None) -> np.ndarray:
         """The reading of each sensorized finger, shape (fingers, features): forces [N] in the sensor frame (AR10)
@@ -209,6 +208,12 @@ class HandRig:
             self.data.ctrl[self.actuators] = share * travel
         else:
             self.data.ctrl[self.actuators] = share * _STROKE
+
+
+def step_physics(model: mujoco.MjModel, data: mujoco.MjData, duration: float) -> None:
+    """Advance ``data`` by ``duration`` [s] of physics: the nearest whole number of time steps, at least one."""
+    for _ in range(max(1, int(round(duration / model.opt.timestep)))):
+        mujoco.mj_step(model, data)
 
 
 def hand_spec() -> mujoco.MjSpec:

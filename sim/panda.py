@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 import mujoco
 import numpy as np
 
-from tactree.sim.hands import GRIPPER_PAD_HEIGHT, HandRig, add_gripper, hand_spec
+from tactree.sim.hands import GRIPPER_PAD_HEIGHT, HandRig, add_gripper, hand_spec, step_physics
 
 __all__ = ["PandaRig", "build_panda", "PANDA_DH", "PANDA_LIMITS", "READY", "BLOCKS", "TABLE_TOP", "BLOCK_AT", "PLACE_AT"]
 
@@ -108,8 +108,8 @@ class PandaRig:
         return body.xpos.copy(), body.xmat.reshape(3, 3).copy()
 
     def step(self, dt: float) -> None:
-        for _ in range(max(1, int(round(dt / self.model.opt.timestep)))):
-            mujoco.mj_step(self.model, self.data)
+        """Advance the physics by ``dt`` [s]."""
+        step_physics(self.model, self.data, dt)
 
 
 def build_panda(block: str = "block", seed: int = 0) -> PandaRig:

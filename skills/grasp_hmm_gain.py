@@ -48,8 +48,8 @@ from tactree.perception.phase_model_file import load_phase_model
 from tactree.perception.velocity_force_hmm import STATES as VELOCITY_FORCE_STATES
 from tactree.perception.velocity_force_hmm import velocity_force_gains
 from tactree.perception.vibrotactile import BandEncoding, BandHold, LevelEncoding, SteadyHold
-from tactree.skills.base import Program, SkillBehaviour, skill
-from tactree.skills.common import SkillParams
+from tactree.skills.base import Program, skill
+from tactree.skills.common import HandSkill, SkillParams
 from tactree.skills.shared_autonomy import GraspFigures, LoopStep, SharedAutonomyLoop, reference_intent
 from tactree.topics import grasp_topic, phase_topic
 from tactree.units import Duration
@@ -100,24 +100,19 @@ class GraspHmmGainParams(SkillParams):
 
 @skill("grasp_hmm_gain", params=GraspHmmGainParams, resources={"hand": "{hand}"},
        summary="grasp to a grip-force level through sEMG with an HMM-modulated shared-autonomy gain (ch. 5–6)")
-class GraspHmmGain(SkillBehaviour):
+class GraspHmmGain(HandSkill):
     params: GraspHmmGainParams
 
     def stop_devices(self) -> None:
         """Hold the hand where it is and silence the motors."""
-        backend = self.ctx.backend
-        if self.params is not None and self.params.hand in backend.hands:
-            backend.hands[self.params.hand].stop()
-        if backend.human is not None:
-            backend.human.stop()
+        super().stop_devices()
+        if self.ctx.backend.human is not None:
+            self.ctx.backend.human.stop()
 
     def program(self) -> Program:
         p = self.params
         backend = self.ctx.backend
-        hands = backend.hands
-        if p.hand not in hands:
-            self.fail(f"no hand `{p.hand}` in this cell" + (f" (it has {', '.join(hands)})" if hands else " (it has none)"))
-        hand, human = hands[p.hand], backend.human
+        hand, human = self.hand(), backend.human
         decoder = None
         if p.reference_speed is None:
             if human is None:
