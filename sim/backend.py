@@ -33,6 +33,7 @@ from tactree.sim.fault_sample import sample_faults
 from tactree.sim.finger_sensors import TaxelArray, TimeOfFlight
 from tactree.sim.programmer import SimProgrammer
 from tactree.sim.scene import CellScene, build_scene
+from tactree.sim.stereo_camera import SimStereoPair
 from tactree.sim.truth import GroundTruth
 
 __all__ = ["SimBackend", "SETTLE_TIME"]
@@ -104,6 +105,8 @@ class SimBackend(CommandLedger):
                 self.tools["taping_gun"] = TapingGun("taping_gun", parts.gun, self.scene, self.data, self._issue)
         self.cameras = {"board": DepthCamera.board("board", cell, self.model, self.data, self.noise, f.camera_noise),
                         "inspection": DepthCamera.inspection("inspection", cell, self.model, self.data, self.noise)}
+        self.stereo = ({cell.stereo.arm: SimStereoPair(cell.stereo, self.model, self.data, self.noise)}
+                       if cell.stereo is not None else {})
         self.hands: dict = {}
         self.velocity_arms: dict = {}
         self.human = None
@@ -190,7 +193,7 @@ class SimBackend(CommandLedger):
 
     def close(self) -> None:
         self.stop_all()
-        for cam in self.cameras.values():
+        for cam in (*self.cameras.values(), *self.stereo.values()):
             cam.close()
         for observer in self._observers:
             closer = getattr(observer, "close", None)

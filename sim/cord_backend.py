@@ -150,6 +150,7 @@ class CordBackend:
         self.velocity_arms: dict = {}
         self.human = None
         self.programmer = None
+        self.stereo: dict = {}
 
     def force_probe(self, cords: Sequence[str], noise: float = 0.0, seed: int = 0) -> CordProbe:
         """The planner's force source (:class:`~tactree.backend.ForceProbing`): a simulated twin of the arm with the

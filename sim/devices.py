@@ -216,6 +216,19 @@ def _weld_here(model: mujoco.MjModel, data: mujoco.MjData, eq_name: str, body_na
     data.eq_active[eq] = 1
 
 
+def sized_renderer(model: mujoco.MjModel, height: int, width: int) -> mujoco.Renderer:
+    """A renderer of ``height`` × ``width``. A larger image than the model's offscreen buffer gets a buffer of its own:
+    the buffer is sized when the renderer's context is made, and the other renderers keep the small one (software
+    GL pays per buffer pixel on every frame)."""
+    glob = model.vis.global_
+    kept = glob.offwidth, glob.offheight
+    glob.offwidth, glob.offheight = max(width, kept[0]), max(height, kept[1])
+    try:
+        return mujoco.Renderer(model, height, width)
+    finally:
+        glob.offwidth, glob.offheight = kept
+
+
 class DepthCamera:
     """A depth camera looking down from its cell frame: a point cloud in the world frame [m].
 
@@ -267,16 +280,7 @@ class DepthCamera:
         return depth
 
     def _make_renderer(self) -> mujoco.Renderer:
-        """A renderer of this camera's size. A larger image than the model's offscreen buffer gets a buffer of its own:
-        the buffer is sized when the renderer's context is made, and the other renderers keep the small one."""
-        h, w = self._size
-        glob = self.model.vis.global_
-        kept = glob.offwidth, glob.offheight
-        glob.offwidth, glob.offheight = max(w, kept[0]), max(h, kept[1])
-        try:
-            renderer = mujoco.Renderer(self.model, h, w)
-        finally:
-            glob.offwidth, glob.offheight = kept
+        renderer = sized_renderer(self.model, *self._size)
         renderer.enable_depth_rendering()
         return renderer
 

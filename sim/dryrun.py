@@ -267,6 +267,7 @@ class DryrunBackend(CommandLedger):
         self.velocity_arms: dict = {}
         self.human = None
         self.programmer = None
+        self.stereo: dict = {}
 
     def _issue(self, cmd: Command) -> Command:
         key = (cmd.device, cmd.kind)

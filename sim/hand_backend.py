@@ -212,6 +212,7 @@ class HandBackend:
         self.human = OperatorInterface(SimulatedOperator(subjects[subject], np.random.default_rng([self.seed, 1])),
                                        setup.emg_dropouts, free_hand)
         self.programmer = None
+        self.stereo: dict = {}
         self.arms: dict = {}
         self.grippers: dict = {}
         self.tools: dict = {}

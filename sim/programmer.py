@@ -14,10 +14,16 @@ feels the vibrotactile motor, watches the arm, and answers with both bracelets' 
   gripper nears where they want it (over the holder, at the height they judge right), and rest there.
 * **When they ask for retraining.** When the robot answers two commands in a row wrongly (it moved the wrong way,
   or not at all within 3 s), or in State 3 moves against them for 2 s, they co-contract the other forearm for 4 s.
+* **The teach pendant** (the baseline interface, §4.4): once the session reads the pendant's keys, the subject uses
+  it instead of the bracelets, with the same intent, reaction time and pacing. A command is a key pressed for
+  ``_KEY_PRESS`` (a keystroke's time in the Keystroke-Level Model, Card, Moran and Newell 1980); in State 3 they hold
+  *forward* or *back* to jog and let go a braking distance early, and press *confirm* once the connector stands
+  where they want it. The pendant needs no training, so the subject waits for no training state.
 * **Non-stationarity.** ``programmer.don_again`` and ``programmer.drop_channel`` in the cell file schedule an
   electrode shift or a lifted electrode at given run times; accidental co-contractions come as the subject has them.
-  ``programmer.retrain_in`` makes the subject ask for retraining once in the named operative states, whatever the
-  decoders do (a scripted request, for tests and demonstrations).
+  ``programmer.retrain_in`` makes the subject ask for retraining once in the named operative states, as each
+  begins and before any command there, whatever the decoders do (a scripted request: for tests, demonstrations,
+  and a subject who knows the bracelet moved).
 
 The subject reads the arm's position from the simulated world as a person would see it, and nothing else.
 """
@@ -29,6 +35,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from tactree.backend import PENDANT_KEYS
 from tactree.cell import Cell, ProgrammerSetup
 from tactree.perception.gesture_decoder import CONTINUOUS_GESTURES, DISCRETE_GESTURES
 from tactree.perception.training_cues import INTERMEDIATE
@@ -40,8 +47,9 @@ STOP_HEIGHT = 0.06
 """Where the simulated operators want the carried connector in State 3: this high over its holder [m], each within
 ``_STOP_ERROR`` of it (their judgement)."""
 _STOP_ERROR = 0.006
-_SCRIPTED_REQUEST = 2.0
-"""When a subject told to (``programmer.retrain_in``) asks for retraining: this long into the operative state [s]."""
+_SCRIPTED_REQUEST = 0.5
+"""When a subject told to (``programmer.retrain_in``) asks for retraining: this long into the operative state, before
+their first command there [s]."""
 _STOP_TOLERANCE = 0.01
 """How near where they want it a subject lets the carried connector stop [m]."""
 _CARRY_PERIOD = 0.3
@@ -62,6 +70,10 @@ _CHAIN = 0.4
 """Pulses closer than this [s] belong to one pattern."""
 _CUE_INTENSITY = 0.9
 """A cue's pulses run at full intensity; anything under this is not one."""
+_KEY_PRESS = 0.28
+"""How long a pendant key is held for one command [s]: the Keystroke-Level Model's K for an average typist."""
+_KEYS = {"flexion": "left", "extension": "right", "adduction": "confirm", "close": "forward", "open": "back"}
+"""The pendant key that stands for each command gesture."""
 
 
 @dataclass
@@ -96,6 +108,7 @@ class SimProgrammer:
         self._warehouse = np.array([cell.branches[b].warehouse.xyz for b in self.options])
         self._hold = float(self._rng.uniform(*_HOLD))
         self._events = sorted([(t, "don_again", 0) for t in setup.don_again] + [(t, "drop", c) for t, c in setup.drop_channel])
+        self._donning = setup.don_again_rotation
         self._retrain_in = set(setup.retrain_in)
         self._operative_since: float | None = None
         self._trained = False  # each phase opens with its training state: they wait for it to end
@@ -121,6 +134,10 @@ class SimProgrammer:
         self._along_before: float | None = None
         self.requests = 0
         """How many times the subject asked for retraining."""
+        self.pendant = False
+        """Whether the subject uses the teach pendant (the session has read its keys)."""
+        self._keys: list[tuple[float, str | None]] = [(-np.inf, None)]
+        self._now = 0.0
 
     # -- the ProgrammerInterface ----------------------------------------------------
     def emg(self, bracelet: str) -> np.ndarray:
@@ -140,6 +157,11 @@ class SimProgrammer:
     def stop(self) -> None:
         self.intensity = 0.0
 
+    def keys(self) -> frozenset[str]:
+        self.pendant = True
+        held = next((key for at, key in reversed(self._keys) if at <= self._now), None)
+        return frozenset((held,)) if held is not None else frozenset()
+
     # -- the world ---------------------------------------------------------------------
     def update(self, t: float) -> None:
         """Advance the subject to physics time ``t`` [s]: feel, look, decide, and add both bracelets' samples."""
@@ -148,19 +170,20 @@ class SimProgrammer:
         dt = t - self._t
         if dt <= 0:
             return
-        now = t - self._start
+        now = self._now = t - self._start
         while self._events and self._events[0][0] <= now:
             _, what, channel = self._events.pop(0)
             if what == "don_again":
-                self.operator.don_again()
+                self.operator.don_again(self._donning)
             else:
                 self.operator.drop_channel(channel)
         self._feel(now)
         if now >= self._next_decision:
             self._decide(now)
         control, other = self.operator.emg(dt)
-        self._pending["control"].append(control)
-        self._pending["other"].append(other)
+        if not self.pendant:  # on the pendant nobody reads the bracelets
+            self._pending["control"].append(control)
+            self._pending["other"].append(other)
         self._t = t
 
     def _feel(self, now: float) -> None:
@@ -216,13 +239,14 @@ class SimProgrammer:
         if now >= self._retrain_until > -np.inf:
             self.operator.co_contract(False)
             self._retrain_until = -np.inf
-        if not self._trained or self.training is not None or now < self._retrain_until or self.phase == "done":
+        if not (self._trained or self.pendant) or self.training is not None or now < self._retrain_until or self.phase == "done":
             self._operative_since = None
             return
         self._operative_since = now if self._operative_since is None else self._operative_since
-        if self.phase in self._retrain_in and now - self._operative_since >= _SCRIPTED_REQUEST:
-            self._retrain_in.discard(self.phase)
-            self._ask_retraining(now)
+        if self.phase in self._retrain_in:  # told to ask for retraining here, they ask before any command
+            if now - self._operative_since >= _SCRIPTED_REQUEST:
+                self._retrain_in.discard(self.phase)
+                self._ask_retraining(now)
             return
         if self.phase == "picking":
             self._pick(now, tool, moving)
@@ -246,10 +270,11 @@ class SimProgrammer:
         over = self._over(tool)
         if self._waiting is not None:
             gesture, since, before = self._waiting
-            if not self._released and now >= since + self._hold:
-                self.operator.perform("rest")
+            hold = _KEY_PRESS if self.pendant else self._hold
+            if not self._released and now >= since + hold:
+                self._command("rest", now)
                 self._released = True
-            if now < since + self._hold or moving:
+            if now < since + hold or moving:
                 return
             wanted = {"flexion": -1, "extension": +1, "adduction": 0}[gesture]
             answered = over - before
@@ -267,7 +292,7 @@ class SimProgrammer:
         if moving:
             return
         gesture = "adduction" if over == self.goal else ("extension" if over < self.goal else "flexion")
-        self.operator.perform(gesture)
+        self._command(gesture, now)
         self._waiting, self._released = (gesture, now + self.subject.delay, over), False
 
     def _carry(self, now: float, tool: np.ndarray) -> None:
@@ -289,7 +314,30 @@ class SimProgrammer:
                 return
         else:
             self._against_since = None
+        if self.pendant and want == "rest" and self._along_before is not None and abs(self._along_before - along) < 5e-4:
+            self._command("adduction", now)  # it stands where they want it: confirm, and let go
+            self._command("rest", now + _KEY_PRESS)
+            self._next_decision = now + _NO_ANSWER
+            return
         self._along_before = along
-        if want != self.operator.gesture:
-            self.operator.perform(want, effort=min(1.0, max(0.4, abs(along) / 0.1)))
+        if want != self._gesture():
+            self._command(want, now, effort=min(1.0, max(0.4, abs(along) / 0.1)))
         self._next_decision = now + _CARRY_PERIOD
+
+    def _gesture(self) -> str:
+        """The command the subject gives now: the gesture they perform, or the gesture the pendant key held stands for."""
+        if not self.pendant:
+            return self.operator.gesture
+        key = self._keys[-1][1]
+        return next((g for g, k in _KEYS.items() if k == key), "rest")
+
+    def _command(self, gesture: str, now: float, effort: float | None = None) -> None:
+        """Give ``gesture``'s command: perform it, or on the pendant hold its key from a reaction time on (``rest``:
+        let go)."""
+        if not self.pendant:
+            self.operator.perform(gesture, effort=1.0 if effort is None else effort)
+            return
+        key = _KEYS.get(gesture)
+        assert key is None or key in PENDANT_KEYS
+        self._keys.append((max(now + self.subject.delay, self._keys[-1][0]), key))
+        self._keys = self._keys[-8:]

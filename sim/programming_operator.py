@@ -188,9 +188,13 @@ class ProgrammingOperator:
             cues.append(np.full(raw[-1].shape[0], cue))
         return np.concatenate(raw), np.concatenate(cues)
 
-    def don_again(self) -> float:
-        """Take the control bracelet off and put it on again, a little rotated (electrode shift); the rotation [rad]."""
-        moved = float(self._rng.uniform(-self.subject.shift, self.subject.shift))
+    def don_again(self, rotation: float | None = None) -> float:
+        """Take the control bracelet off and put it on again, rotated by ``rotation`` either way (default: up to the
+        subject's ``shift``) (electrode shift); the rotation [rad]."""
+        if rotation is None:
+            moved = float(self._rng.uniform(-self.subject.shift, self.subject.shift))
+        else:
+            moved = float(rotation * self._rng.choice((-1.0, 1.0)))
         self.rotation += moved
         self._control.armband = self._control_band()
         return moved

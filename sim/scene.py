@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 import mujoco
 import numpy as np
 
-from tactree.cell import Cell, ConnectorType
+from tactree.cell import PLATE_HEIGHT, Cell, ConnectorType, StereoSpec
 from tactree.errors import BackendError
 from tactree.sim.end_effectors import GripperParts, GunParts, add_gripper, add_taping_gun
 from tactree.sim.fault_sample import FaultSample
@@ -30,11 +30,10 @@ from tactree.sim.fixtures import TAB_ARMATURE, ClipGeometry, HolderGeometry, add
 from tactree.sim.spatial import quat_from_matrix, quat_from_rpy, rot_z, rpy_matrix
 from tactree.sim.ur5e import ARM_COLLISION, ENV_COLLISION, HOLDER_COLLISION, WIRE_COLLISION, add_ur5e
 from tactree.sim.wires import WireChain, add_wire
+from tactree.stereo_rig import stereo_cameras
 
-__all__ = ["ArmParts", "CellScene", "build_scene", "PLATE_HEIGHT", "LATCH_LIP"]
+__all__ = ["ArmParts", "CellScene", "build_scene", "stereo_camera_names", "PLATE_HEIGHT", "LATCH_LIP"]
 
-PLATE_HEIGHT = 0.0035
-"""Height of the latch plate at the bottom of every connector housing, the part the holder's tabs hook over [m]."""
 LATCH_LIP = 0.003
 """How far the latch plate sticks out on either side of the housing (the tabs' 3 mm bend, §3.3.4) [m]."""
 BACK_SHELL = 0.006
@@ -94,11 +93,10 @@ def _placed(xyz: list[float], rpy: list[float], offset: tuple[np.ndarray, float]
 def _add_connector(spec_body: mujoco.MjsBody, name: str, pos: np.ndarray, quat: np.ndarray, conn: ConnectorType) -> mujoco.MjsBody:
     body = spec_body.add_body(name=name, pos=pos, quat=quat)
     body.add_freejoint(name=f"{name}/free")
-    housing_h = conn.length - PLATE_HEIGHT
+    centre, half = conn.housing()
     solid = {"contype": ENV_COLLISION, "conaffinity": ENV_COLLISION | WIRE_COLLISION | ARM_COLLISION, "friction": [0.5, 0.005, 0.0001],
              "solref": [0.004, 1.0], "solimp": [0.95, 0.99, 0.0005, 0.5, 2]}
-    body.add_geom(name=f"{name}/housing", type=mujoco.mjtGeom.mjGEOM_BOX, size=[conn.depth / 2, conn.width / 2, housing_h / 2],
-                  pos=[0, 0, PLATE_HEIGHT / 2], mass=conn.mass * 0.8, rgba=[0.1, 0.1, 0.1, 1], **solid)
+    body.add_geom(name=f"{name}/housing", type=mujoco.mjtGeom.mjGEOM_BOX, size=half.tolist(), pos=centre.tolist(), mass=conn.mass * 0.8, rgba=[0.1, 0.1, 0.1, 1], **solid)
     body.add_geom(name=f"{name}/plate", type=mujoco.mjtGeom.mjGEOM_BOX,
                   size=[conn.depth / 2 + BACK_SHELL / 2, conn.width / 2 + LATCH_LIP, PLATE_HEIGHT / 2],
                   pos=[BACK_SHELL / 2, 0, -conn.length / 2 + PLATE_HEIGHT / 2], mass=conn.mass * 0.2, rgba=[0.25, 0.25, 0.25, 1], **solid)
@@ -152,6 +150,8 @@ def build_scene(cell: Cell, sample: FaultSample) -> CellScene:
             gun = add_taping_gun(spec, flange, name)
             tcp = gun.tcp_pos
         scene.arms[name] = ArmParts(name, pos, quat, np.asarray(mount.home, dtype=float), gripper, gun, tcp)
+        if cell.stereo is not None and cell.stereo.arm == name:
+            _add_stereo_pair(flange, cell.stereo, tcp)
     _add_cameras(world, cell)
     for wire in scene.wires:
         for body in wire.bodies:
@@ -215,6 +215,20 @@ def _add_branches(spec: mujoco.MjSpec, world: mujoco.MjsBody, cell: Cell, sample
             scene.wires.append(add_wire(body, f"{name}/wire{k}", name, k, np.array([conn.depth / 2, 0.0, z]),
                                         BACK_SHELL + cell.wire.radius, branch.wire_length, wire_model, rigidity, sample.wire_stiffness.get(name, 1.0),
                                         sample.wire_friction.get(name, 1.0), self_contact=high))
+
+
+def stereo_camera_names(arm: str) -> tuple[str, str]:
+    """The MuJoCo cameras of ``arm``'s stereo pair, in :func:`~tactree.stereo_rig.stereo_cameras` order."""
+    return f"{arm}/stereo_a", f"{arm}/stereo_b"
+
+
+def _add_stereo_pair(flange: mujoco.MjsBody, stereo: StereoSpec, tcp: np.ndarray) -> None:
+    """The pair of §4.2.2 on the flange, placed and aimed as :mod:`tactree.stereo_rig` computes from the tool centre
+    point ``tcp`` (the flange's axes are the tool frame's; a MuJoCo camera looks along its −z with its y up, the rig's
+    frames are OpenCV's)."""
+    for name, cam in zip(stereo_camera_names(stereo.arm), stereo_cameras(stereo), strict=True):
+        x, y = cam.rotation[:, 0], -cam.rotation[:, 1]
+        flange.add_camera(name=name, pos=(np.asarray(tcp) + cam.position).tolist(), xyaxes=[*x.tolist(), *y.tolist()], fovy=float(np.degrees(stereo.fovy)))
 
 
 def _add_cameras(world: mujoco.MjsBody, cell: Cell) -> None:

@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import abc
 from collections.abc import Callable, Generator, Mapping, Sequence
-from typing import Any, ClassVar
+from typing import Any, ClassVar, NoReturn
 
 import py_trees
 from pydantic import BaseModel
@@ -157,7 +157,7 @@ class SkillBehaviour(py_trees.behaviour.Behaviour):
         self._started.append(command)
         return command
 
-    def fail(self, reason: str) -> None:
+    def fail(self, reason: str) -> NoReturn:
         """End the skill in FAILURE with ``reason``."""
         raise SkillFailure(reason)
 

@@ -12,6 +12,10 @@
   signal (its largest taxel over its full scale).
 * ``write_program`` — the session's result as a task spec (:mod:`~tactree.skills.program_writer`).
 
+With ``input: keypad`` States 1 and 3 take their commands from a teach pendant instead (the baseline interface,
+:mod:`~tactree.skills.programming_input`): its keys step and choose, its jog keys carry the connector at ``speed``,
+and *confirm* ends State 3; no decoder is trained.
+
 The session (decoders, choice, taught path) lives in the run's memory
 (:class:`~tactree.skills.programming_session.ProgrammingSession`), so an operative state the co-contraction guard
 interrupts resumes where it was after its training state.
@@ -27,8 +31,7 @@ from pydantic import Field
 
 from tactree.backend import CommandStatus
 from tactree.geometry import Pose
-from tactree.perception.gesture_decoder import CONTINUOUS_GESTURES, DISCRETE_COMMANDS, DISCRETE_GESTURES
-from tactree.perception.muscle_synergy import deadband
+from tactree.perception.gesture_decoder import CONTINUOUS_GESTURES, DISCRETE_GESTURES
 from tactree.perception.training_cues import (
     LONG_PULSE,
     PREPARATION,
@@ -41,6 +44,7 @@ from tactree.perception.training_cues import (
 from tactree.skills.base import Program, SkillBehaviour, skill
 from tactree.skills.common import ArmName, SkillParams, set_gripper
 from tactree.skills.program_writer import cell_reference, program_text
+from tactree.skills.programming_input import DecodedCommands, Input, PendantCommands, decoded_sigma, pendant_sigma
 from tactree.skills.programming_session import ProgrammerSkill, session_of
 from tactree.units import Duration, Length, Velocity
 
@@ -64,6 +68,9 @@ class HitlTrainParams(SkillParams):
        "update the intent decoder incrementally with the recorded gestures")
 class HitlTrain(ProgrammerSkill):
     params: HitlTrainParams
+
+    def fsm_state(self) -> int:
+        return 2 if self.params.decoder == "discrete" else 4
 
     def program(self) -> Program:
         signals = self.signals()
@@ -89,6 +96,7 @@ class HitlTrain(ProgrammerSkill):
 
 class HitlPickSequenceParams(SkillParams):
     arm: ArmName = "left"
+    input: Input = Field("semg", description="`semg`: the discrete decoder's gestures; `keypad`: the teach pendant (the baseline)")
     hover: Annotated[Length, Field(gt=0.02, le=0.3, description="how high over an option's pick the arm shows it")] = 0.08
     dwell: Annotated[Duration, Field(gt=0, le=3, description="how long a gesture must be decoded to count as a command")] = 0.3
     speed: Annotated[Velocity, Field(gt=0, le=0.5)] = 0.15
@@ -99,9 +107,12 @@ class HitlPickSequenceParams(SkillParams):
 class HitlPickSequence(ProgrammerSkill):
     params: HitlPickSequenceParams
 
+    def fsm_state(self) -> int:
+        return 1
+
     def program(self) -> Program:
         p = self.params
-        signals, session, programmer = self.operative("discrete")
+        signals, session, programmer = self.operative("discrete", p.input)
         arm = self.ctx.backend.arms[p.arm]
         cell = self.ctx.cell
 
@@ -110,21 +121,18 @@ class HitlPickSequence(ProgrammerSkill):
             return self.send(arm.move_to(Pose(at.p_world, (0.0, 0.0, 0.0)), p.speed))
 
         moving = show(session.selection)
-        held, since, armed, pulse_end = "rest", self.ctx.now(), False, -1.0  # a command needs a rest before it
+        given = (PendantCommands(programmer) if signals is None
+                 else DecodedCommands(signals, session.discrete, p.dwell, self.ctx.now()))
+        pulse_end = -1.0
         while True:
             now = self.ctx.now()
-            signals.update(now)
-            programmer.vibrate(1.0 if now < pulse_end else 0.0)
-            gesture = str(session.discrete.classify(signals.rms))
-            if gesture != held:
-                held, since = gesture, now
+            if signals is not None:
+                signals.update(now)
             if moving.done and moving.status is not CommandStatus.SUCCEEDED:
                 self.fail(f"the arm could not show option {session.options[session.selection]}: {moving.reason}")
-            if held == "rest" and now - since >= p.dwell:
-                armed = True
-            if armed and held != "rest" and now - since >= p.dwell and moving.done:
-                armed = False
-                command = DISCRETE_COMMANDS[held]
+            command = given(now, moving.done)
+            self.feel(1.0 if now < pulse_end else 0.0, signals, given.seen)
+            if command is not None:
                 session.commands.append((now, command))
                 pulse_end = now + SHORT_PULSE
                 if command == "confirm":
@@ -143,7 +151,9 @@ class HitlPickSequence(ProgrammerSkill):
 
 class HitlPerformTrajectoryParams(SkillParams):
     arm: ArmName = "left"
-    speed: Annotated[Velocity, Field(gt=0, le=0.2, description="the arm's speed at |σ| = 1")] = 0.04
+    input: Input = Field("semg", description="`semg`: the continuous decoder's σ; `keypad`: the teach pendant's jog keys (the "
+                         "baseline), whose *confirm* ends the state")
+    speed: Annotated[Velocity, Field(gt=0, le=0.2, description="the arm's speed at |σ| = 1 (the pendant's jog speed)")] = 0.04
     deadband: Annotated[float, Field(ge=0, lt=1, description="|σ| under which the arm stops (the rest condition)")] = 0.25
     settle: Annotated[Duration, Field(gt=0, le=30, description="a rest this long, once the arm has moved 1 cm in this "
                                       "activation of the state, ends it")] = 3.0
@@ -158,9 +168,12 @@ class HitlPerformTrajectoryParams(SkillParams):
 class HitlPerformTrajectory(ProgrammerSkill):
     params: HitlPerformTrajectoryParams
 
+    def fsm_state(self) -> int:
+        return 3
+
     def program(self) -> Program:
         p = self.params
-        signals, session, programmer = self.operative("continuous")
+        signals, session, programmer = self.operative("continuous", p.input)
         if session.chosen is None:
             self.fail("no connector has been chosen: State 1 (`hitl_pick_sequence`) comes first")
         cell, backend = self.ctx.cell, self.ctx.backend
@@ -185,23 +198,28 @@ class HitlPerformTrajectory(ProgrammerSkill):
         def line(at: float) -> np.ndarray:
             return start + u * float(np.clip(at, 0.0, length))
 
+        confirmed = PendantCommands(programmer, ("confirm",)) if signals is None else None
         moved, rest_since, command, commanded = False, self.ctx.now(), None, 0.0
         resumed_at = float((np.asarray(arm.pose().p_world) - start) @ u)  # where this activation of the state begins
         while True:
             now = self.ctx.now()
-            signals.update(now)
-            taxels = float(np.max(gripper.tactile()))
-            programmer.vibrate(min(1.0, taxels / TACTILE_FULL_SCALE))
-            sigma = float(deadband(session.continuous.sigma(signals.rms), -p.deadband, p.deadband))
+            if signals is not None:
+                signals.update(now)
+                sigma = decoded_sigma(signals, session.continuous, p.deadband)
+            else:
+                sigma = pendant_sigma(programmer)
+                if confirmed is not None and confirmed(now, True):
+                    break
+            self.feel(min(1.0, float(np.max(gripper.tactile())) / TACTILE_FULL_SCALE), signals, sigma=sigma)
             s = float((np.asarray(arm.pose().p_world) - start) @ u)
-            want = p.speed * sigma / (1 - p.deadband)
+            want = p.speed * sigma
             if (want > 0 and s >= length - 1e-3) or (want < 0 and s <= 1e-3):
                 want = 0.0  # the line's end
             if want == 0.0:
                 if commanded != 0.0:  # hold on the line where the connector is
                     command = self.send(arm.move_to(Pose(tuple(line(s)), (0.0, 0.0, 0.0)), p.speed))  # type: ignore[arg-type]
                     commanded = 0.0
-                if moved and now - rest_since >= p.settle:
+                if signals is not None and moved and now - rest_since >= p.settle:
                     break
             else:
                 rest_since = now

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 from typing import Annotated
 
+import numpy as np
 from pydantic import Field
 
 from tactree.cell_refs import BranchName
@@ -27,10 +28,15 @@ from tactree.geometry import Pose
 from tactree.skills.base import Program, SkillBehaviour, skill
 from tactree.skills.common import ArmName, GripForce, MotionParams, approach, retreat, set_gripper
 from tactree.skills.connector_locate import GRASP_OPENING, locate_connector
+from tactree.skills.connector_vision import held_offset, world_offset
 from tactree.skills.guarded_insertion import RELEASE_GAP, InsertionLimits, insert_at, insertion_frames
 from tactree.units import ComplianceMM, Force, Length, LengthMM, Velocity
 
 __all__ = ["PlaceConnector", "PlaceConnectorParams", "PULL_FORCE"]
+
+
+def _mm(v: np.ndarray) -> str:
+    return "(" + ", ".join(f"{x * 1e3:+.2f}" for x in v) + ")"
 
 SLIDE_SPEED = 0.02
 """Speed of the open fingers sliding on around a located housing to the grasp point [m/s]."""
@@ -66,6 +72,8 @@ class PlaceConnectorParams(InsertionParams):
                                             "(false: at its nominal place, as the thesis's PC)")
     wire_lead: Annotated[Length, Field(ge=0, le=0.3, description="how far on the wires' side the carried branch comes in from, so they trail out behind it")] = 0.1
     arm: ArmName = "left"
+    vision: bool = Field(False, description="measure the picked housing in the gripper with the cell's stereo pair (thesis "
+                         "§4.2.2) and aim the insertion to cancel its offset from the nominal grasp")
     via: list[Annotated[list[Length], Field(min_length=3, max_length=3)]] = Field(
         default_factory=list, description="a taught carry (a programming session's, thesis ch. 4): the lifted branch "
         "passes through these points [m] before it comes in to the holder")
@@ -101,9 +109,14 @@ class PlaceConnector(SkillBehaviour):
             yield from approach(arm, branch.warehouse.pose().offset(lift), p.approach_height, p.speed)
         yield from set_gripper(gripper, 0.0, force=p.grip_force)
         yield from retreat(arm, p.approach_height, p.speed)
+        offset, seen_held = np.zeros(3), ""
+        if p.vision:
+            offset, _ = held_offset(self, p.arm, p.connector, conn)
+            seen_held = f"; the stereo pair saw it held {_mm(offset)} mm off its grasp"
 
         axis = holder.axis()
         locked, start = insertion_frames(holder.pose.pose(), axis, conn.grasp_height, holder.seat_depth)
+        start = start.offset(tuple(-world_offset(offset, start)))  # the housing, not the nominal grasp, over its seat
         above = start.offset(tuple(-axis * p.approach_height))
         # Come in from the side the wires leave by (the housing's +x), so they trail out behind the
         # connector instead of being folded under it into the holder.
@@ -116,4 +129,4 @@ class PlaceConnector(SkillBehaviour):
         seen = yield from insert_at(self, arm, p.arm, start, axis, p.limits(holder.seat_depth, conn.width))
         yield from set_gripper(gripper, 0.04)
         yield from retreat(arm, p.approach_height, p.speed)
-        return f"{p.connector}{found} locked: {seen}"
+        return f"{p.connector}{found} locked: {seen}{seen_held}"

@@ -1,6 +1,6 @@
 """The result of a programming session as a task spec (thesis ch. 4, Fig. 4.1: the HITL task translated back to the
 offline programming domain): pick the chosen connector, carry it along the taught path and insert it, as the cell's
-``place_connector`` does with vision and touch. The file opens with comments naming the session, the operator and
+``place_connector`` does with vision (the stereo pair measures the housing in the gripper) and touch. The file opens with comments naming the session, the operator and
 the time, so a program can be traced to who taught it."""
 
 from __future__ import annotations
@@ -47,6 +47,7 @@ def program_text(*, connector: str, path: list[tuple[float, float, float]], cell
         f"      name: Place {connector} connector\n"
         f"      connector: {connector}\n"
         f"      via: [{via}]\n"
+        "      vision: true\n"
         "      vel_max: 0.01\n"
         "      indicator_threshold: 0.20\n"
         "      timeout: 90s\n"

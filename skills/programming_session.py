@@ -3,6 +3,7 @@ so its states (:mod:`~tactree.skills.hitl_programming`) share it, and the base o
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 from tactree.backend import ProgrammerInterface
@@ -10,6 +11,7 @@ from tactree.perception.gesture_decoder import ContinuousDecoder, DiscreteDecode
 from tactree.perception.programmer_signals import ProgrammerSignals, programmer_signals
 from tactree.perception.training_cues import Vibration
 from tactree.skills.base import Program, SkillBehaviour
+from tactree.topics import PROGRAMMING_TOPIC
 
 __all__ = ["ProgrammingSession", "session_of", "ProgrammerSkill"]
 
@@ -48,33 +50,53 @@ def _intensity(vibrations: list[Vibration], t: float) -> float:
 class ProgrammerSkill(SkillBehaviour):
     """A state of the session: it needs the cell's programmer, and halting silences the motor."""
 
-    def signals(self) -> ProgrammerSignals:
-        if self.ctx.backend.programmer is None:
-            self.fail(f"cell `{self.ctx.cell.name}` has no programmer: a programming session needs a `programmer:` block")
-        return programmer_signals(self.ctx)
+    def fsm_state(self) -> int:
+        """This state's number in Fig. 4.5 (1–4)."""
+        raise NotImplementedError
 
-    def operative(self, decoder: str) -> tuple[ProgrammerSignals, ProgrammingSession, ProgrammerInterface]:
-        """The signals, the session and the programmer of an operative state, whose ``decoder`` (``discrete`` or
-        ``continuous``) must have been trained."""
-        signals = self.signals()
-        session = session_of(self)
-        if (session.discrete if decoder == "discrete" else session.continuous).scale is None:
-            self.fail(f"the {decoder} decoder has not been trained: run `hitl_train` with `decoder: {decoder}` first")
+    def feel(self, intensity: float, signals: ProgrammerSignals | None, gesture: str = "", sigma: float = math.nan) -> None:
+        """Run the motor at ``intensity`` and report the tick (state, γ, the decoded ``gesture`` and ``sigma``, the
+        vibration, the option shown) for the run log, so a replay plots Fig. 4.7–4.10's signals."""
         programmer = self.ctx.backend.programmer
         assert programmer is not None
-        return signals, session, programmer
+        programmer.vibrate(intensity)
+        self.ctx.memory.report(PROGRAMMING_TOPIC, "tactree_msgs/ProgrammingTick", "programmer", {
+            "state": self.fsm_state(), "gamma": signals.gamma if signals is not None else math.nan, "gesture": gesture,
+            "sigma": sigma, "vibration": float(intensity), "selection": session_of(self).selection})
+
+    def programmer(self) -> ProgrammerInterface:
+        """The cell's programmer; the state fails without one."""
+        programmer = self.ctx.backend.programmer
+        if programmer is None:
+            self.fail(f"cell `{self.ctx.cell.name}` has no programmer: a programming session needs a `programmer:` block")
+        return programmer
+
+    def signals(self) -> ProgrammerSignals:
+        self.programmer()
+        return programmer_signals(self.ctx)
+
+    def operative(self, decoder: str, input_: str = "semg") -> tuple[ProgrammerSignals | None, ProgrammingSession, ProgrammerInterface]:
+        """The signals, the session and the programmer of an operative state, whose ``decoder`` (``discrete`` or
+        ``continuous``) must have been trained; on ``input_`` ``keypad`` (the teach pendant) no signals and no
+        decoder."""
+        programmer = self.programmer()
+        session = session_of(self)
+        if input_ == "keypad":
+            return None, session, programmer
+        if (session.discrete if decoder == "discrete" else session.continuous).scale is None:
+            self.fail(f"the {decoder} decoder has not been trained: run `hitl_train` with `decoder: {decoder}` first")
+        return programmer_signals(self.ctx), session, programmer
 
     def stop_devices(self) -> None:
         super().stop_devices()
         if self.ctx.backend.programmer is not None:
             self.ctx.backend.programmer.stop()
 
-    def play(self, vibrations: list[Vibration], end: float, signals: ProgrammerSignals) -> Program:
-        """Run the motor through ``vibrations`` until run time ``end``, the bracelets read every tick."""
-        programmer = self.ctx.backend.programmer
-        assert programmer is not None
+    def play(self, vibrations: list[Vibration], end: float, signals: ProgrammerSignals | None) -> Program:
+        """Run the motor through ``vibrations`` until run time ``end``, the bracelets (if read) read every tick."""
         while self.ctx.now() < end:
-            signals.update(self.ctx.now())
-            programmer.vibrate(_intensity(vibrations, self.ctx.now()))
+            if signals is not None:
+                signals.update(self.ctx.now())
+            self.feel(_intensity(vibrations, self.ctx.now()), signals)
             yield None
-        programmer.vibrate(0.0)
+        self.feel(0.0, signals)

@@ -22,6 +22,7 @@ from tactree.geometry import Pose, Wrench
 
 if TYPE_CHECKING:
     from tactree.cell import Cell
+    from tactree.stereo_rig import PinholeCamera
 
 __all__ = [
     "CommandStatus",
@@ -37,8 +38,11 @@ __all__ = [
     "Gripper",
     "Tool",
     "Camera",
+    "StereoPair",
     "Hand",
     "HumanInterface",
+    "ProgrammerInterface",
+    "PENDANT_KEYS",
     "ForceProbe",
     "CordHooks",
     "ForceProbing",
@@ -164,6 +168,18 @@ class Camera(Protocol):
         ...
 
 
+class StereoPair(Protocol):
+    """Two calibrated cameras near a gripper (thesis §4.2.2), captured when a node asks."""
+
+    arm: str
+    cameras: tuple[PinholeCamera, PinholeCamera]
+    """Each camera's intrinsics and pose on the flange, in :meth:`capture`'s order."""
+
+    def capture(self) -> tuple[np.ndarray, np.ndarray]:
+        """Both cameras' images taken now, each (height, width, 3) RGB ``uint8``."""
+        ...
+
+
 class Hand(Protocol):
     """A robotic hand or gripper driven in joint velocity through the synergy law (thesis §5.3.2)."""
 
@@ -215,7 +231,8 @@ class HumanInterface(Protocol):
 
 
 class ProgrammerInterface(Protocol):
-    """The operator of a programming session (thesis ch. 4): an sEMG bracelet on each forearm and a vibrotactile motor."""
+    """The operator of a programming session (thesis ch. 4): an sEMG bracelet on each forearm and a vibrotactile motor,
+    and a teach pendant for the baseline interface the thesis lacks (§4.4)."""
 
     def emg(self, bracelet: str) -> np.ndarray:
         """The samples of bracelet ``control`` (the intent decoders') or ``other`` (co-contraction) that arrived since the
@@ -231,6 +248,14 @@ class ProgrammerInterface(Protocol):
     def stop(self) -> None:
         """Silence the motor."""
         ...
+    def keys(self) -> frozenset[str]:
+        """The teach pendant's keys held down now, of ``PENDANT_KEYS`` (left, right, confirm, forward, back)."""
+        ...
+
+
+PENDANT_KEYS = ("left", "right", "confirm", "forward", "back")
+"""The keys of the baseline interface's teach pendant: step through the options, choose one or end the jog, jog the
+carry forward or back."""
 
 
 class ForceProbe(Protocol):
@@ -271,6 +296,8 @@ class Backend(Protocol):
     grippers: Mapping[str, Gripper]
     tools: Mapping[str, Tool]
     cameras: Mapping[str, Camera]
+    stereo: Mapping[str, StereoPair]
+    """The stereo pairs by the arm that carries them."""
     hands: Mapping[str, Hand]
     velocity_arms: Mapping[str, VelocityArm]
     human: HumanInterface | None

@@ -30,7 +30,7 @@ from tactree.modelcheck import StrictModel, validate_located
 from tactree.source import Located, load_yaml
 from tactree.units import AngleDeg, Force, Length, LengthMM
 
-__all__ = ["PoseSpec", "ConnectorType", "Branch", "Holder", "Clip", "Ros2Names", "ArmMount", "WireModel", "CameraSpec", "SimSettings", "PhaseModelSet", "HandObject", "WallSpec", "DrawnSubject", "HandSetup", "ProgrammerSetup", "JAR_LID_HEIGHT", "JAR_LID_GAP",
+__all__ = ["PoseSpec", "ConnectorType", "Branch", "Holder", "Clip", "Ros2Names", "ArmMount", "WireModel", "CameraSpec", "StereoSpec", "SimSettings", "PhaseModelSet", "HandObject", "WallSpec", "DrawnSubject", "HandSetup", "PLATE_HEIGHT", "ProgrammerSetup", "JAR_LID_HEIGHT", "JAR_LID_GAP",
            "CordSpec", "Cell", "load_cell", "DEFAULT_CELL", "shipped_cells", "HandKind", "SENSED", "GRIPPER_PAD_TAXELS", "VELOCITY_FORCE_FEATURES", "features_of"]
 
 DEFAULT_CELL = Path(tactree.task_specs.__file__).resolve().parent / "cells" / "harness_3branch.yaml"
@@ -68,6 +68,10 @@ class PoseSpec(StrictModel):
         return Pose(tuple(self.xyz), tuple(self.rpy))  # type: ignore[arg-type]
 
 
+PLATE_HEIGHT = 0.0035
+"""Height of the latch plate at the bottom of every connector housing, the part the holder's tabs hook over [m]."""
+
+
 class ConnectorType(StrictModel):
     """Geometry of a connector housing (Eq. 3.5 symbols in brackets).
 
@@ -84,6 +88,11 @@ class ConnectorType(StrictModel):
     depth: Annotated[Length, Field(gt=0, description="housing depth from front to the wire exit face")] = 0.014
     mass: Annotated[float, Field(gt=0, le=1.0, description="housing mass [kg]")] = 0.012
     grasp_height: Annotated[Length, Field(description="height of the finger-pad centre above the housing centre when held")] = 0.008
+
+    def housing(self) -> tuple[np.ndarray, np.ndarray]:
+        """The housing's box above its latch plate in the connector's frame (z up the length, x toward the wire exit):
+        its centre and half sizes [m]."""
+        return np.array([0.0, 0.0, PLATE_HEIGHT / 2]), np.array([self.depth / 2, self.width / 2, (self.length - PLATE_HEIGHT) / 2])
 
     def exit_heights(self, wires: int) -> np.ndarray:
         """Heights of the first ``wires`` wire exits above the housing centre, counted from its top face (the gripper's
@@ -198,6 +207,27 @@ class CameraSpec(StrictModel):
     fovy: Annotated[AngleDeg, Field(gt=0, lt=3.1)] = 0.785
     max_range: Annotated[Length, Field(gt=0)] = 2.0
     inspection: InspectionCaptureSpec = InspectionCaptureSpec()
+
+
+class StereoSpec(StrictModel):
+    """The stereo pair near the end effector (thesis §4.2.2, Fig. 4.2): two cameras on the gripper of ``arm``, one
+    above the other, ``baseline`` apart along the tool's axis either side of ``centre``, converging on ``look_at``.
+    Both are in the tool frame: origin the tool centre point (between the finger pads), z out of the tool, y the
+    fingers' closing direction; a housing held at a grasp height h has its centre at (0, 0, h). Both cameras see the
+    front face of the part held between the fingers, with the fingers beside it. The thesis names "two
+    high-resolution cameras configured in a converging geometry" and no figures: the defaults are ours, a compact
+    pair on a bracket 4 cm in front of the fingers, 4 cm apart, 5–7 cm from a held housing, 1280 × 960 px over 50°
+    (≈ 0.06 mm a pixel there), with 2 grey levels of sensor noise. At 640 × 480 the housing's position comes out as
+    well but its rotation 2–3° off (docs/notes/hitl_programming.md)."""
+
+    arm: Literal["left", "right"] = "left"
+    centre: Annotated[list[Length], Field(min_length=3, max_length=3)] = [-0.04, 0.0, -0.028]
+    look_at: Annotated[list[Length], Field(min_length=3, max_length=3)] = [0.0, 0.0, 0.017]
+    baseline: Annotated[Length, Field(gt=0, le=0.3)] = 0.04
+    width: Annotated[int, Field(ge=16, le=4096)] = 1280
+    height: Annotated[int, Field(ge=16, le=4096)] = 960
+    fovy: Annotated[AngleDeg, Field(gt=0, lt=3.1)] = 0.873
+    noise: Annotated[float, Field(ge=0, le=50, description="σ of the images' sensor noise [8-bit grey levels]")] = 2.0
 
 
 class SimSettings(StrictModel):
@@ -338,11 +368,13 @@ class ProgrammerSetup(DrawnSubject):
     goal: str = Field(description="the branch whose connector the operator is asked to pick and bring to its holder")
     don_again: list[Annotated[float, Field(ge=0)]] = Field(default_factory=list, description="run times [s] at which the "
                                                            "simulated operator takes the control bracelet off and on again (electrode shift)")
+    don_again_rotation: AngleDeg | None = Field(None, description="how far the control bracelet turns each time it is "
+                                                "donned again, either way at random (default: up to the subject's own 10–25°)")
     drop_channel: list[tuple[Annotated[float, Field(ge=0)], Annotated[int, Field(ge=0, le=7)]]] = Field(
         default_factory=list, description="[run time (s), channel]: the control bracelet's electrode lifts off the skin")
     retrain_in: list[Literal["picking", "trajectory"]] = Field(default_factory=list, description="operative states in which "
                                                                "the simulated operator asks for retraining once (co-contracts on purpose), "
-                                                               "whatever the decoders do, 2 s after the state begins")
+                                                               "whatever the decoders do, as the state begins and before any command there")
 
 
 class CordSpec(StrictModel):
@@ -371,6 +403,7 @@ class Cell(StrictModel):
     arms: dict[str, ArmMount] = {}
     wire: WireModel = WireModel()
     camera: CameraSpec = CameraSpec()
+    stereo: StereoSpec | None = Field(None, description="a stereo pair near a gripper (thesis §4.2.2)")
     sim: SimSettings = SimSettings()
     faults: SimFaults | None = Field(None, description="default uncertainty of this cell in simulation")
     source: str = ""
@@ -386,6 +419,8 @@ class Cell(StrictModel):
                 raise ValueError(f"programmer.goal `{self.programmer.goal}` is not one of the branches ({', '.join(self.branches)})")
             if self.programmer.arm not in self.arms:
                 raise ValueError(f"programmer.arm `{self.programmer.arm}` is not one of the cell's arms")
+        if self.stereo is not None and (self.stereo.arm not in self.arms or self.arms[self.stereo.arm].tool != "gripper"):
+            raise ValueError(f"stereo.arm `{self.stereo.arm}` must be one of the cell's arms that carries a gripper")
         return self
 
     def connector(self, branch: str) -> ConnectorType:

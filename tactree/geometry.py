@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["Pose", "rpy_matrix", "Wrench"]
+__all__ = ["Pose", "rpy_matrix", "matrix_rpy", "rot_x", "TOOL_DOWN", "Wrench"]
 
 
 @dataclass(frozen=True)
@@ -41,6 +41,25 @@ def rpy_matrix(rpy: Sequence[float]) -> np.ndarray:
         [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
         [-sp, cp * sr, cp * cr],
     ])
+
+
+def matrix_rpy(m: np.ndarray) -> tuple[float, float, float]:
+    """Inverse of :func:`rpy_matrix` (pitch in [−π/2, π/2])."""
+    pitch = float(np.arcsin(np.clip(-m[2, 0], -1.0, 1.0)))
+    roll = float(np.arctan2(m[2, 1], m[2, 2]))
+    yaw = float(np.arctan2(m[1, 0], m[0, 0]))
+    return roll, pitch, yaw
+
+
+def rot_x(angle: float) -> np.ndarray:
+    c, s = np.cos(angle), np.sin(angle)
+    return np.array([[1.0, 0, 0], [0, c, -s], [0, s, c]])
+
+
+TOOL_DOWN = rot_x(np.pi)
+"""The tool's frame for rpy = (0, 0, 0): tool z (approach) points down, tool x along world x. A pose handed to an
+arm carries roll/pitch/yaw *relative to this* orientation, so skills write ``rpy: [0, 0, 0]`` for a top-down grasp;
+the tool frame's axes (z out of the tool, y the fingers' closing direction) are the pose frame's turned by it."""
 
 
 @dataclass(frozen=True)

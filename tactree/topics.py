@@ -7,7 +7,10 @@ the run log writes its messages under them, and the viewer and blame read them b
 from __future__ import annotations
 
 __all__ = ["crop_topic", "wrench_topic", "pose_topic", "finger_topic", "tactile_topic", "proximity_topic", "fingertip_topic", "grasp_topic",
-           "phase_topic", "cloud_topic"]
+           "phase_topic", "cloud_topic", "PROGRAMMING_TOPIC"]
+
+PROGRAMMING_TOPIC = "/programmer/session"
+"""A programming session's state each tick (``tactree_msgs/ProgrammingTick``), reported by its states (thesis ch. 4)."""
 
 
 def wrench_topic(arm: str) -> str:

@@ -14,6 +14,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/Gain.msg"
   "msg/GraspLoop.msg"
   "msg/EmgChunk.msg"
+  "msg/ProgrammingTick.msg"
   "srv/StepWorld.srv"
   "srv/ResetWorld.srv"
   "srv/Vibrate.srv"

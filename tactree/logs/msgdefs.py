@@ -73,6 +73,13 @@ _TOP: dict[str, tuple[str, tuple[str, ...]]] = {
         "float64 duty_under\nfloat64 duty_over\nstring[] fingers\nfloat64[] gains\nfloat64[] risk\nuint32 dropouts",
         ("std_msgs/Header", "builtin_interfaces/Time"),
     ),
+    "tactree_msgs/ProgrammingTick": (
+        "# One tick of a human-in-the-loop programming session (thesis Fig. 4.5, 4.7-4.10): the FSM state (1-4), the\n"
+        "# other forearm's co-contraction gamma (0-100), the discrete decoder's gesture, the continuous decoder's sigma\n"
+        "# (NaN outside State 3), the vibration motor's intensity and the picking option shown.\n"
+        "std_msgs/Header header\nuint8 state\nfloat64 gamma\nstring gesture\nfloat64 sigma\nfloat64 vibration\nuint32 selection",
+        ("std_msgs/Header", "builtin_interfaces/Time"),
+    ),
     "tactree_msgs/Gain": (
         "# A scalar gain of a controller (e.g. the HMM-modulated shared-autonomy gain).\n"
         "std_msgs/Header header\nstring name\nfloat64 gain",

@@ -187,6 +187,7 @@ _FLATTEN: dict[str, Callable[[Any], dict[str, float]]] = {
     "tactree_msgs/HmmPosterior": _posterior,
     "tactree_msgs/Gain": lambda m: {"gain": float(_get(m, "gain"))},
     "tactree_msgs/GraspLoop": _grasp_loop,
+    "tactree_msgs/ProgrammingTick": lambda m: {k: float(_get(m, k)) for k in ("state", "gamma", "sigma", "vibration", "selection")},
 }
 
 

@@ -131,6 +131,7 @@ class Ros2Backend(CommandLedger):
             self.velocity_arms: dict = {}  # the bridge serves no velocity arm: a learned motion runs on `sim` only
             self.human: Ros2Human | None = Ros2Human(self, connect_timeout) if cell.hand is not None else None
             self.programmer = None  # the bridge serves no programming session's bracelets yet
+            self.stereo: dict = {}  # nor a stereo pair
             for device in self._devices():
                 device.wait_for_server(connect_timeout)
             if self.lockstep:

@@ -73,6 +73,10 @@ clips:
   clip8: {branch: LU10, pose: {xyz: [-0.22, -0.15, 0.02], rpy: [0, 0, 0]}}
   clip9: {branch: LU10, pose: {xyz: [-0.14, -0.15, 0.02], rpy: [0, 0, 0]}}
 
+# The stereo pair near the end effector (§4.2.2) that the programs' insertion looks with; the rig's figures are
+# ours (the thesis gives none, see StereoSpec).
+stereo: {arm: left}
+
 # The programming session's operator (thesis ch. 4).
 programmer:
   subject: per_trial

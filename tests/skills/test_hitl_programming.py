@@ -16,6 +16,7 @@ import pytest
 
 import tactree
 from tactree.backend_factory import create_backend
+from tactree.logs.reader import read_log
 from tests.conftest import TASK_SPECS
 
 
@@ -67,7 +68,7 @@ def _check_cues(timeline: np.ndarray, preparation: float, recording: float) -> N
     braced = np.flatnonzero(np.diff(timeline[:, 2]) > 0) + 1
     assert len(braced) == 2
     for at in timeline[braced, 0]:
-        starts = [p[0] for p in pulses if p[0] > at and p[1] < 0.3]
+        starts = [p[0] for p in pulses if p[0] > at and p[1] < 0.3 and p[2] > 0.9]  # a cue's short pulse, not the feedback
         assert 3.0 <= starts[0] - at <= 3.6
 
 
@@ -117,3 +118,52 @@ def test_a_session_on_a_cell_without_a_programmer_fails_naming_the_state(write_s
     result = tactree.run(spec, backend="sim", seed=0)
     assert result.status == "FAILURE" and result.failure is not None and result.failure.node == "State 2"
     assert "has no programmer" in result.failure.reason
+
+
+def test_the_keypad_baseline_programs_the_same_task_without_training(tmp_path: Path) -> None:
+    """The baseline interface (§4.4): the subject steps to LU10 with the pendant's right key, confirms it, jogs the
+    connector over its holder and confirms; nothing is trained and the bracelets are never read."""
+    program = tmp_path / "programmed.yaml"
+    spec = tactree.load(TASK_SPECS / "keypad_connector_programming.yaml", overrides={"program": str(program)})
+    world = create_backend("sim", spec, 0, None)
+    result = tactree.run(spec, backend=world, seed=0, log=tmp_path / "run.mcap")
+    assert result.status == "SUCCESS", result.failure
+    assert world.programmer.pendant and not world.programmer._pending["control"]
+    # the run log carries the session's state each tick: State 1 showing options 0 → 2, then State 3 jogging
+    record = read_log(tmp_path / "run.mcap")
+    _, states = record.series("/programmer/session.state")
+    _, selection = record.series("/programmer/session.selection")
+    _, sigma = record.series("/programmer/session.sigma")
+    assert states[0] == 1 and states[-1] == 3 and sorted(set(states)) == [1, 3]
+    assert sorted(set(selection)) == [0, 1, 2] and np.nanmax(sigma) == 1.0  # the jog key held: full speed forward
+    assert result.metrics["State 1: picking sequence (pendant)"]["commands"] == 2 + 1  # MO6 → LU11 → LU10, confirm
+    text = program.read_text(encoding="utf-8")
+    assert "State 1 chose LU10" in text and "discrete 0, continuous 0" in text
+    stop = np.array([float(v) for v in re.search(r"via: \[\[.*\], \[(.*)\]\]", text).group(1).split(",")])
+    assert np.linalg.norm(stop - world.programmer.stop_at) < 0.03
+    assert tactree.load(program).cell.name == "hitl_connector_bench"
+
+
+def test_the_pendant_reads_keys_on_their_edge_and_only_when_ready() -> None:
+    from tactree.skills.programming_input import PendantCommands, pendant_sigma
+
+    class Pendant:
+        held: frozenset[str] = frozenset()
+
+        def keys(self) -> frozenset[str]:
+            return self.held
+
+    pendant = Pendant()
+    given = PendantCommands(pendant)  # type: ignore[arg-type]
+    pendant.held = frozenset({"right"})
+    assert given(0.0, ready=True) == "right"
+    assert given(0.1, ready=True) is None  # still held: one press, one command
+    pendant.held = frozenset()
+    given(0.2, ready=True)
+    pendant.held = frozenset({"left"})
+    assert given(0.3, ready=False) is None  # pressed while the arm moves: ignored
+    pendant.held = frozenset({"forward"})
+    assert pendant_sigma(pendant) == 1.0  # type: ignore[arg-type]
+    pendant.held = frozenset({"back"})
+    assert pendant_sigma(pendant) == -1.0  # type: ignore[arg-type]
+

@@ -1,0 +1,114 @@
+"""What the stereo pair near the gripper buys the programmed insertion (thesis §4.2.2: it "compensates for
+grasp-induced misalignments"). The program a session writes (``place_connector`` of LU10 with ``vision``) runs with
+and without vision on the connector-programming bench under two kinds of uncertainty:
+
+* ``grasp``: the thesis cell's hand-hung branches (``branch_pose`` of ``task_specs/faults/thesis_cell.yaml``, σ 2 mm
+  and 2°), fixtures where the cell file puts them: what the pair is for;
+* ``thesis``: all of ``thesis_cell.yaml``, the holders' own registration error (σ 1 mm) included, which the pair
+  does not see.
+
+Per trial it also scores the pose estimate against the simulator's ground truth (here, and only here: the skill
+never reads it), captured as the skill captures, once the branch is lifted.
+
+    .venv/bin/python bench/stereo_vision.py [--trials 20] [--json OUT]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import tempfile
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+
+import tactree
+from tactree.backend_factory import create_backend
+from tactree.faults import FaultsBlock, SimFaults
+from tactree.perception.stereo_pose import estimate_housing_pose
+from tactree.skills.connector_vision import nominal_grasp
+
+ROOT = Path(__file__).resolve().parents[1]
+FAULTS = ROOT / "task_specs" / "faults" / "thesis_cell.yaml"
+PROGRAM = """tactree: 1
+name: place-lu10
+cell: hitl_connector_bench
+tree:
+  sequence:
+    - skill: place_connector
+      name: Place LU10 connector
+      connector: LU10
+      via: [[-0.60, -0.10, 0.315], [-0.41, -0.15, 0.074]]
+      vision: {vision}
+"""
+LIFTED = 6.0
+"""Run time [s] by which the branch is picked and lifted, and not yet over its holder."""
+
+
+def _faults(kind: str, cell) -> FaultsBlock:  # type: ignore[no-untyped-def]
+    thesis = tactree.load_faults(FAULTS, cell)
+    return thesis if kind == "thesis" else replace(thesis, faults=SimFaults(branch_pose=thesis.faults.branch_pose))  # type: ignore[union-attr]
+
+
+def trial(folder: Path, seed: int, kind: str, vision: bool) -> dict:
+    path = folder / f"place_{vision}.yaml"
+    path.write_text(PROGRAM.format(vision=str(vision).lower()), encoding="utf-8")
+    spec = tactree.load(path)
+    conn = spec.cell.connector("LU10")
+    world = create_backend("sim", spec, seed, _faults(kind, spec.cell))
+    seen: dict = {}
+
+    def lifted(b) -> None:  # type: ignore[no-untyped-def]
+        if vision and "images" not in seen and b.clock.now() >= LIFTED:
+            tcp = b.model.site("left/tcp").id
+            rotation, origin = b.data.site_xmat[tcp].reshape(3, 3), b.data.site_xpos[tcp]
+            position, frame = b.truth.connector_pose("LU10")
+            seen.update(images=b.stereo["left"].capture(), truth=(rotation.T @ frame, rotation.T @ (position - origin)))
+
+    world.add_step_observer(lifted)
+    run = tactree.run(spec, backend=world, seed=seed)
+    out = {"seed": seed, "faults": kind, "vision": vision, "locked": run.outcomes.get("Place LU10 connector", "").startswith("LU10 locked"),
+           "reason": run.failure.reason if run.failure else ""}
+    if seen:
+        pose = estimate_housing_pose(seen["images"], world.stereo["left"].cameras, conn.housing(), nominal_grasp(conn))
+        rotation, position = seen["truth"]
+        error = pose.rotation.T @ rotation
+        out.update(offset_true=(position - nominal_grasp(conn)[1]).tolist(), position_error=float(np.abs(pose.position - position).max()),
+                   rotation_error=float(np.degrees(np.arccos(np.clip((np.trace(error) - 1) / 2, -1, 1)))))
+    return out
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--trials", type=int, default=20)
+    ap.add_argument("--json", type=Path)
+    a = ap.parse_args()
+    rows = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for kind in ("grasp", "thesis"):
+            for vision in (False, True):
+                for seed in range(a.trials):
+                    rows.append(trial(Path(tmp), seed, kind, vision))
+                    r = rows[-1]
+                    print(f"{kind} vision={vision} seed {seed}: {'locked' if r['locked'] else r['reason']}", flush=True)
+    print("\n| uncertainty | vision | locked | in-hand offset (true, mean |x|, max) | pose error: position max, rotation mean / max |")
+    print("|---|---|---|---|---|")
+    for kind in ("grasp", "thesis"):
+        for vision in (False, True):
+            sel = [r for r in rows if r["faults"] == kind and r["vision"] == vision]
+            cell = f"| {kind} | {'yes' if vision else 'no'} | {sum(r['locked'] for r in sel)}/{len(sel)} |"
+            if vision:
+                off = np.array([r["offset_true"] for r in sel])
+                cell += (f" {np.abs(off[:, 0]).mean() * 1e3:.2f} mm, {np.abs(off).max() * 1e3:.2f} mm |"
+                         f" {max(r['position_error'] for r in sel) * 1e3:.2f} mm, {np.mean([r['rotation_error'] for r in sel]):.2f}° / "
+                         f"{max(r['rotation_error'] for r in sel):.2f}° |")
+            else:
+                cell += " – | – |"
+            print(cell)
+    if a.json:
+        a.json.write_text(json.dumps(rows, indent=1), encoding="utf-8")
+
+
+if __name__ == "__main__":
+    main()
