@@ -3,8 +3,9 @@
 (:mod:`~tactree.perception.stereo_pose`), and its offset from the nominal grasp (the housing's centre ``grasp_height``
 below the pads' centre, square to the tool) is how far the insertion must aim the other way.
 
-Only the position is compensated: at the default rig (1280 × 960 px) the estimate's position is within 0.1 mm
-and its rotation within about 1°, no better than the pads hold a housing square (docs/notes/hitl_programming.md).
+Only the position is compensated: at the default rig (1280 × 960 px) the estimate's position came within 0.2 mm of
+the simulator's truth and its rotation 0.8° off on average (up to 1.7°), no better than the pads hold a housing
+square (docs/benchmarks.md, "The stereo pair").
 """
 
 from __future__ import annotations

@@ -66,10 +66,12 @@ class ProgrammerSkill(SkillBehaviour):
 
     def programmer(self) -> ProgrammerInterface:
         """The cell's programmer; the state fails without one."""
-        programmer = self.ctx.backend.programmer
-        if programmer is None:
-            self.fail(f"cell `{self.ctx.cell.name}` has no programmer: a programming session needs a `programmer:` block")
-        return programmer
+        backend, cell = self.ctx.backend, self.ctx.cell
+        if backend.programmer is None:
+            if cell.programmer is not None:
+                self.fail(f"the {backend.name} backend does not serve the programmer of cell `{cell.name}`")
+            self.fail(f"cell `{cell.name}` has no programmer: a programming session needs a `programmer:` block")
+        return backend.programmer
 
     def signals(self) -> ProgrammerSignals:
         self.programmer()

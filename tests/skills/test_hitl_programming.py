@@ -167,3 +167,10 @@ def test_the_pendant_reads_keys_on_their_edge_and_only_when_ready() -> None:
     pendant.held = frozenset({"back"})
     assert pendant_sigma(pendant) == -1.0  # type: ignore[arg-type]
 
+
+
+def test_a_backend_that_does_not_serve_the_cell_s_programmer_fails_saying_so() -> None:
+    spec = tactree.load(TASK_SPECS / "keypad_connector_programming.yaml")
+    result = tactree.run(spec, backend="dryrun", seed=0)
+    assert result.status == "FAILURE" and result.failure is not None and result.failure.node == "State 1: picking sequence (pendant)"
+    assert "dryrun backend does not serve the programmer" in result.failure.reason
