@@ -15,8 +15,9 @@ feels the vibrotactile motor, watches the arm, and answers with both bracelets' 
 * **When they ask for retraining.** When the robot answers two commands in a row wrongly (it moved the wrong way,
   or not at all within 3 s), or in State 3 moves against them for 2 s, they co-contract the other forearm for 4 s.
 * **The teach pendant** (the baseline interface, §4.4): once the session reads the pendant's keys, the subject uses
-  it instead of the bracelets, with the same intent, reaction time and pacing. A command is a key pressed for
-  ``_KEY_PRESS`` (a keystroke's time in the Keystroke-Level Model, Card, Moran and Newell 1980); in State 3 they hold
+  it instead of the bracelets, with the same intent, reaction time and pacing. A command is a keystroke: the key
+  goes down a reaction time after they decide and comes up a reaction time after it has been down ``_KEY_PRESS``
+  (the Keystroke-Level Model's K, Card, Moran and Newell 1980), as a gesture's hold ends; in State 3 they hold
   *forward* or *back* to jog and let go a braking distance early, and press *confirm* once the connector stands
   where they want it. The pendant needs no training, so the subject waits for no training state.
 * **Non-stationarity.** ``programmer.don_again`` and ``programmer.drop_channel`` in the cell file schedule an
@@ -71,7 +72,8 @@ _CHAIN = 0.4
 _CUE_INTENSITY = 0.9
 """A cue's pulses run at full intensity; anything under this is not one."""
 _KEY_PRESS = 0.28
-"""How long a pendant key is held for one command [s]: the Keystroke-Level Model's K for an average typist."""
+"""How long a subject means to hold a pendant key for one command [s]: the Keystroke-Level Model's K for an average
+typist."""
 _KEYS = {"flexion": "left", "extension": "right", "adduction": "confirm", "close": "forward", "open": "back"}
 """The pendant key that stands for each command gesture."""
 
