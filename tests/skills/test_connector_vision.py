@@ -29,6 +29,6 @@ def test_vision_on_a_cell_without_a_stereo_pair_fails_naming_the_node(write_spec
           sequence:
             - {skill: place_connector, connector: LU10, vision: true, name: Place}
     """))
-    result = tactree.run(spec, backend="sim", seed=0, max_time=20)
+    result = tactree.run(spec, backend="dryrun", seed=0, max_time=20)  # the tree's logic: no pair to look with
     assert result.status == "FAILURE" and result.failure is not None and result.failure.node == "Place"
     assert "no `stereo:` block" in result.failure.reason

@@ -28,15 +28,24 @@ def _pulses(timeline: np.ndarray) -> list[tuple[float, float, float]]:
     return [(float(t[a]), float(t[b] - t[a]), float(level[a])) for a, b in zip(bounds[:-1], bounds[1:], strict=True) if level[a] > 0]
 
 
+def _copy_session(folder: Path, spec: str, programmer: str = "") -> Path:
+    """The shipped session ``spec`` and its cell in ``folder``, the cell's ``programmer:`` block given the extra
+    lines ``programmer`` and each branch one wire (a session does not depend on how many; one each simulates
+    faster)."""
+    cell = (TASK_SPECS / "cells" / "hitl_connector_bench.yaml").read_text(encoding="utf-8")
+    cell = re.sub(r"wires: \d+", "wires: 1", cell).replace("  arm: left\n", f"  arm: left\n{programmer}")
+    (folder / "cell.yaml").write_text(cell, encoding="utf-8")
+    spec_text = (TASK_SPECS / spec).read_text(encoding="utf-8")
+    (folder / spec).write_text(spec_text.replace("cell: cells/hitl_connector_bench.yaml", "cell: cell.yaml"), encoding="utf-8")
+    return folder / spec
+
+
 def _run_session(folder: Path, **overrides: str):
     """A session of subject 0, who asks for retraining once in each operative state: the result, the program, the
     world and the motor's and the other forearm's timeline (run time, intensity, bracing)."""
-    cell = (TASK_SPECS / "cells" / "hitl_connector_bench.yaml").read_text(encoding="utf-8")
-    (folder / "cell.yaml").write_text(cell.replace("  arm: left\n", "  arm: left\n  retrain_in: [picking, trajectory]\n"), encoding="utf-8")
-    spec_text = (TASK_SPECS / "hitl_connector_programming.yaml").read_text(encoding="utf-8")
-    (folder / "session.yaml").write_text(spec_text.replace("cell: cells/hitl_connector_bench.yaml", "cell: cell.yaml"), encoding="utf-8")
+    path = _copy_session(folder, "hitl_connector_programming.yaml", "  retrain_in: [picking, trajectory]\n")
     program = folder / "programmed.yaml"
-    spec = tactree.load(folder / "session.yaml", overrides={"program": str(program), **overrides})
+    spec = tactree.load(path, overrides={"program": str(program), **overrides})
     world = create_backend("sim", spec, 0, None)
     rows: list[tuple[float, float, float]] = []
     world.add_step_observer(lambda b: rows.append((b.clock.now(), b.programmer.intensity, float(b.programmer.operator.bracing))))
@@ -44,9 +53,9 @@ def _run_session(folder: Path, **overrides: str):
     return result, program, world, np.array(rows)
 
 
-SHORT_CUES = {"preparation": "3s", "recording": "4s"}
-"""The default suite's session: the training script with a 3 s preparation and 4 s recordings (the thesis's 8 s and
-10 s run in the slow test), so it takes 45 s instead of 100."""
+SHORT_CUES = {"preparation": "2s", "recording": "3s"}
+"""The default suite's session: the training script with a 2 s preparation and 3 s recordings (the thesis's 8 s and
+10 s run in the slow test)."""
 
 
 @pytest.fixture(scope="module")
@@ -87,7 +96,7 @@ def _check_fsm(result, program: Path, world) -> None:
 def test_the_fsm_goes_from_each_operative_state_to_its_training_and_back(session) -> None:
     result, program, world, timeline = session
     _check_fsm(result, program, world)
-    _check_cues(timeline, 3.0, 4.0)
+    _check_cues(timeline, 2.0, 3.0)
 
 
 @pytest.mark.slow
@@ -124,7 +133,7 @@ def test_the_keypad_baseline_programs_the_same_task_without_training(tmp_path: P
     """The baseline interface (§4.4): the subject steps to LU10 with the pendant's right key, confirms it, jogs the
     connector over its holder and confirms; nothing is trained and the bracelets are never read."""
     program = tmp_path / "programmed.yaml"
-    spec = tactree.load(TASK_SPECS / "keypad_connector_programming.yaml", overrides={"program": str(program)})
+    spec = tactree.load(_copy_session(tmp_path, "keypad_connector_programming.yaml"), overrides={"program": str(program)})
     world = create_backend("sim", spec, 0, None)
     result = tactree.run(spec, backend=world, seed=0, log=tmp_path / "run.mcap")
     assert result.status == "SUCCESS", result.failure

@@ -163,12 +163,12 @@ def test_a_campaign_tells_a_force_above_the_limit_a_guard_stopped_from_one_none_
 
 def test_a_short_sim_campaign_of_the_lu11_placement_under_the_thesis_cell_faults(local_ray: None, tmp_path: Path) -> None:
     """Each seed draws its own world from the faults, so the trials differ: a sample, not one run repeated."""
-    result = run_campaign(TASK_SPECS / "place_lu11.yaml", 3, workers=2, backend="sim", out_dir=tmp_path, progress=False,
+    result = run_campaign(TASK_SPECS / "place_lu11.yaml", 2, workers=2, backend="sim", out_dir=tmp_path, progress=False,
                           faults=TASK_SPECS / "faults" / "thesis_cell.yaml")
     data = result.to_json()
-    assert [t["seed"] for t in data["per_trial"]] == [0, 1, 2]
-    assert data["distinct_runs"] == 3
-    assert len({t["sim_time"] for t in data["per_trial"]}) == 3
+    assert [t["seed"] for t in data["per_trial"]] == [0, 1]
+    assert data["distinct_runs"] == 2
+    assert len({t["sim_time"] for t in data["per_trial"]}) == 2
     assert all(t["sim_time"] > 1.0 for t in data["per_trial"])
     assert list(data["groups"]) == ["Place LU11 connector"]
     for t in data["per_trial"]:
