@@ -18,7 +18,7 @@ from tactree.geometry import TOOL_DOWN, Pose
 from tactree.perception.stereo_pose import HousingPose, estimate_housing_pose
 from tactree.skills.base import SkillBehaviour
 
-__all__ = ["nominal_grasp", "held_offset", "world_offset"]
+__all__ = ["nominal_grasp", "held_offset", "world_offset", "in_mm"]
 
 
 def nominal_grasp(conn: ConnectorType) -> tuple[np.ndarray, np.ndarray]:
@@ -47,3 +47,8 @@ def held_offset(node: SkillBehaviour, arm: str, branch: str, conn: ConnectorType
 def world_offset(offset: np.ndarray, tool: Pose) -> np.ndarray:
     """A tool-frame ``offset`` [m] in world axes, with the tool at ``tool``'s orientation."""
     return tool.rotation() @ TOOL_DOWN @ np.asarray(offset, dtype=float)
+
+
+def in_mm(offset: np.ndarray) -> str:
+    """An offset [m] for a message: its components in mm, signed."""
+    return "(" + ", ".join(f"{x * 1e3:+.2f}" for x in offset) + ")"

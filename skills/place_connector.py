@@ -14,6 +14,10 @@ Reaching ``max_travel`` first, a wrist force at the slip limit (≈ 28 N,
 Fig. 3.4) or a connector that comes up freely fails the skill with the
 values seen, the connector still in the gripper, so a recovery
 (``insert_connector`` with a search pattern) can go on from there.
+
+With ``vision`` the cell's stereo pair measures the lifted housing in the
+gripper and the insertion is aimed to cancel its offset from the nominal
+grasp (:mod:`tactree.skills.connector_vision`, thesis §4.2.2).
 """
 
 from __future__ import annotations
@@ -28,15 +32,11 @@ from tactree.geometry import Pose
 from tactree.skills.base import Program, SkillBehaviour, skill
 from tactree.skills.common import ArmName, GripForce, MotionParams, approach, retreat, set_gripper
 from tactree.skills.connector_locate import GRASP_OPENING, locate_connector
-from tactree.skills.connector_vision import held_offset, world_offset
+from tactree.skills.connector_vision import held_offset, in_mm, world_offset
 from tactree.skills.guarded_insertion import RELEASE_GAP, InsertionLimits, insert_at, insertion_frames
 from tactree.units import ComplianceMM, Force, Length, LengthMM, Velocity
 
 __all__ = ["PlaceConnector", "PlaceConnectorParams", "PULL_FORCE"]
-
-
-def _mm(v: np.ndarray) -> str:
-    return "(" + ", ".join(f"{x * 1e3:+.2f}" for x in v) + ")"
 
 SLIDE_SPEED = 0.02
 """Speed of the open fingers sliding on around a located housing to the grasp point [m/s]."""
@@ -112,7 +112,7 @@ class PlaceConnector(SkillBehaviour):
         offset, seen_held = np.zeros(3), ""
         if p.vision:
             offset, _ = held_offset(self, p.arm, p.connector, conn)
-            seen_held = f"; the stereo pair saw it held {_mm(offset)} mm off its grasp"
+            seen_held = f"; the stereo pair saw it held {in_mm(offset)} mm off its grasp"
 
         axis = holder.axis()
         locked, start = insertion_frames(holder.pose.pose(), axis, conn.grasp_height, holder.seat_depth)

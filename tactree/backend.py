@@ -173,7 +173,7 @@ class StereoPair(Protocol):
 
     arm: str
     cameras: tuple[PinholeCamera, PinholeCamera]
-    """Each camera's intrinsics and pose on the flange, in :meth:`capture`'s order."""
+    """Each camera's intrinsics and pose in the tool frame, in :meth:`capture`'s order."""
 
     def capture(self) -> tuple[np.ndarray, np.ndarray]:
         """Both cameras' images taken now, each (height, width, 3) RGB ``uint8``."""
