@@ -27,7 +27,7 @@ import numpy as np
 import tactree
 from tactree.backend_factory import create_backend
 from tactree.faults import FaultsBlock, SimFaults
-from tactree.perception.stereo_pose import estimate_housing_pose
+from tactree.perception.stereo_pose import estimate_housing_pose, rotation_angle
 from tactree.skills.connector_vision import nominal_grasp
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -65,10 +65,7 @@ def trial(folder: Path, seed: int, kind: str, mode: str) -> dict:
 
     def lifted(b) -> None:  # type: ignore[no-untyped-def]
         if vision and "images" not in seen and b.clock.now() >= LIFTED:
-            tcp = b.model.site("left/tcp").id
-            rotation, origin = b.data.site_xmat[tcp].reshape(3, 3), b.data.site_xpos[tcp]
-            position, frame = b.truth.connector_pose("LU10")
-            seen.update(images=b.stereo["left"].capture(), truth=(rotation.T @ frame, rotation.T @ (position - origin)))
+            seen.update(images=b.stereo["left"].capture(), truth=b.truth.connector_in_tool("LU10", "left"))
 
     world.add_step_observer(lifted)
     run = tactree.run(spec, backend=world, seed=seed)
@@ -76,10 +73,9 @@ def trial(folder: Path, seed: int, kind: str, mode: str) -> dict:
            "reason": run.failure.reason if run.failure else ""}
     if seen:
         pose = estimate_housing_pose(seen["images"], world.stereo["left"].cameras, conn.housing(), nominal_grasp(conn))
-        rotation, position = seen["truth"]
-        error = pose.rotation.T @ rotation
+        position, rotation = seen["truth"]
         out.update(offset_true=(position - nominal_grasp(conn)[1]).tolist(), position_error=float(np.abs(pose.position - position).max()),
-                   rotation_error=float(np.degrees(np.arccos(np.clip((np.trace(error) - 1) / 2, -1, 1)))))
+                   rotation_error=float(np.degrees(rotation_angle(pose.rotation, rotation))))
     return out
 
 

@@ -24,7 +24,7 @@ import numpy as np
 from tactree.errors import PerceptionError
 from tactree.stereo_rig import PinholeCamera
 
-__all__ = ["HousingPose", "DARK", "estimate_housing_pose", "rotation_vector", "box_corners"]
+__all__ = ["HousingPose", "DARK", "estimate_housing_pose", "rotation_vector", "rotation_angle", "box_corners"]
 
 DARK = 22
 """The darkest colour channel's level [0–255] under which a pixel is the housing's. The simulated housings
@@ -60,6 +60,11 @@ def rotation_vector(omega: np.ndarray) -> np.ndarray:
     k = np.asarray(omega, dtype=float) / angle
     kx = np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
     return np.eye(3) + np.sin(angle) * kx + (1 - np.cos(angle)) * kx @ kx
+
+
+def rotation_angle(a: np.ndarray, b: np.ndarray) -> float:
+    """The angle [rad] of the rotation that takes orientation ``a`` to ``b`` (both rotation matrices)."""
+    return float(np.arccos(np.clip((np.trace(a.T @ b) - 1) / 2, -1.0, 1.0)))
 
 
 def box_corners(centre: np.ndarray, half: np.ndarray) -> np.ndarray:

@@ -25,13 +25,12 @@ class SimStereoPair:
         self._spec, self._model, self._data, self._noise = spec, model, data, noise
         self._ids = tuple(model.camera(n).id for n in stereo_camera_names(spec.arm))
         self._renderer: mujoco.Renderer | None = None
-        self._options: mujoco.MjvOption | None = None
+        self._options = mujoco.MjvOption()
+        self._options.sitegroup[:] = 0  # sites are markers for people, not things a camera sees
 
     def capture(self) -> tuple[np.ndarray, np.ndarray]:
         if self._renderer is None:
             self._renderer = sized_renderer(self._model, self._spec.height, self._spec.width)
-            self._options = mujoco.MjvOption()
-            self._options.sitegroup[:] = 0  # sites are markers for people, not things a camera sees
         rng = self._noise(f"stereo:{self.arm}")
         images = []
         for cam in self._ids:

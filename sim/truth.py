@@ -32,6 +32,14 @@ class GroundTruth:
         body = self._connector[branch]
         return self.data.xpos[body].copy(), self.data.xmat[body].reshape(3, 3).copy()
 
+    def connector_in_tool(self, branch: str, arm: str) -> tuple[np.ndarray, np.ndarray]:
+        """Position [m] and rotation matrix of ``branch``'s connector centre in ``arm``'s tool frame (origin the tool
+        centre point, the flange's axes: the frame the stereo pair's estimate is in)."""
+        tcp = self.model.site(f"{arm}/tcp").id
+        rotation, origin = self.data.site_xmat[tcp].reshape(3, 3), self.data.site_xpos[tcp]
+        position, frame = self.connector_pose(branch)
+        return rotation.T @ (position - origin), rotation.T @ frame
+
     def connector_locked(self, branch: str) -> bool:
         """Whether ``branch``'s connector sits in its holder below the snap-fit tabs."""
         holder = self.scene.cell.holder_for(branch)

@@ -207,9 +207,10 @@ class HitlPerformTrajectory(ProgrammerSkill):
                 signals.update(now)
                 sigma = decoded_sigma(signals, session.continuous, p.deadband)
             else:
-                sigma = pendant_sigma(programmer)
-                if confirmed is not None and confirmed(now, True):
+                assert confirmed is not None
+                if confirmed(now, True):
                     break
+                sigma = pendant_sigma(confirmed.down)
             self.feel(min(1.0, float(np.max(gripper.tactile())) / TACTILE_FULL_SCALE), signals, sigma=sigma)
             s = float((np.asarray(arm.pose().p_world) - start) @ u)
             want = p.speed * sigma

@@ -48,14 +48,17 @@ class PendantCommands:
 
     def __init__(self, programmer: ProgrammerInterface, keys: tuple[str, ...] = ("left", "right", "confirm")) -> None:
         self._programmer, self._keys = programmer, keys
-        self._down = programmer.keys()
-        self.seen = ""
+        self.down = programmer.keys()
         """The keys held at the last call."""
+
+    @property
+    def seen(self) -> str:
+        """The keys held at the last call, as one word (``left``, ``forward+back``)."""
+        return "+".join(sorted(self.down))
 
     def __call__(self, now: float, ready: bool) -> str | None:
         down = self._programmer.keys()
-        pressed, self._down = down - self._down, down
-        self.seen = "+".join(sorted(down))
+        pressed, self.down = down - self.down, down
         return next((k for k in self._keys if k in pressed), None) if ready else None
 
 
@@ -64,7 +67,6 @@ def decoded_sigma(signals: ProgrammerSignals, decoder: ContinuousDecoder, band: 
     return float(deadband(decoder.sigma(signals.rms), -band, band)) / (1 - band)
 
 
-def pendant_sigma(programmer: ProgrammerInterface) -> float:
-    """State 3's σ from the pendant's jog keys: +1 while *forward* is held, −1 while *back* is, 0 otherwise."""
-    keys = programmer.keys()
+def pendant_sigma(keys: frozenset[str]) -> float:
+    """State 3's σ from the pendant's jog ``keys`` held: +1 while *forward* is held, −1 while *back* is, 0 otherwise."""
     return float(("forward" in keys) - ("back" in keys))

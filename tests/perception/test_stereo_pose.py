@@ -10,7 +10,7 @@ import pytest
 from tactree.cell import ConnectorType, StereoSpec
 from tactree.errors import PerceptionError
 from tactree.geometry import TOOL_DOWN
-from tactree.perception.stereo_pose import box_corners, estimate_housing_pose, rotation_vector
+from tactree.perception.stereo_pose import box_corners, estimate_housing_pose, rotation_angle, rotation_vector
 from tactree.stereo_rig import stereo_cameras
 
 LU10 = ConnectorType(poles=2, length=0.022, first_wire_offset=0.004, pitch=0.005, width=0.011, depth=0.012, grasp_height=0.016)
@@ -39,8 +39,7 @@ def test_the_pose_of_a_housing_off_its_grasp_is_recovered(seed: int) -> None:
     rotation, position = NOMINAL[0] @ rotation_vector(turn), NOMINAL[1] + offset
     pose = estimate_housing_pose(_draw(rotation, position, rng), CAMERAS, LU10.housing(), NOMINAL)
     assert np.abs(pose.position - position).max() < 1e-4  # 0.1 mm
-    error = pose.rotation.T @ rotation
-    assert np.degrees(np.arccos(np.clip((np.trace(error) - 1) / 2, -1, 1))) < 0.5
+    assert np.degrees(rotation_angle(pose.rotation, rotation)) < 0.5
     assert pose.residual < 1.5 and min(pose.pixels) > 10000
 
 

@@ -8,7 +8,7 @@ import pytest
 
 import tactree
 from tactree.backend_factory import create_backend
-from tactree.perception.stereo_pose import estimate_housing_pose
+from tactree.perception.stereo_pose import estimate_housing_pose, rotation_angle
 from tactree.skills.connector_vision import nominal_grasp
 
 PICK = """
@@ -34,10 +34,7 @@ def held(tmp_path_factory: pytest.TempPathFactory):
 
     def lifted(b) -> None:  # type: ignore[no-untyped-def]
         if "images" not in seen and b.clock.now() >= 6.0:  # picked and lifted, not yet over the holder
-            tcp = b.model.site("left/tcp").id
-            rotation, origin = b.data.site_xmat[tcp].reshape(3, 3), b.data.site_xpos[tcp]
-            position, frame = b.truth.connector_pose("LU10")
-            seen.update(images=b.stereo["left"].capture(), truth=(rotation.T @ frame, rotation.T @ (position - origin)))
+            seen.update(images=b.stereo["left"].capture(), truth=b.truth.connector_in_tool("LU10", "left"))
 
     world.add_step_observer(lifted)
     tactree.run(spec, backend=world, seed=0, max_time=6.1)
@@ -48,16 +45,15 @@ def test_the_images_show_the_held_housing_darker_than_its_surroundings(held) -> 
     seen, pair, _ = held
     for image, cam in zip(seen["images"], pair.cameras, strict=True):
         assert image.shape == (cam.height, cam.width, 3) and image.dtype == np.uint8
-        u, v = np.rint(cam.project(seen["truth"][1][None])[0]).astype(int)
+        u, v = np.rint(cam.project(seen["truth"][0][None])[0]).astype(int)
         centre = image[v - 5:v + 5, u - 5:u + 5].max(axis=2)
         assert centre.mean() < 20 < np.median(image.max(axis=2))
 
 
 def test_the_pose_estimate_matches_the_truth_within_a_tenth_of_a_millimetre(held) -> None:
     seen, pair, conn = held
-    rotation, position = seen["truth"]
+    position, rotation = seen["truth"]
     assert position[0] > 0.001  # the housing does sit off its grasp, along the fingers' width
     pose = estimate_housing_pose(seen["images"], pair.cameras, conn.housing(), nominal_grasp(conn))
     assert np.abs(pose.position - position).max() < 1.5e-4
-    error = pose.rotation.T @ rotation
-    assert np.degrees(np.arccos(np.clip((np.trace(error) - 1) / 2, -1, 1))) < 1.5
+    assert np.degrees(rotation_angle(pose.rotation, rotation)) < 1.5

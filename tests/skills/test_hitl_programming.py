@@ -171,10 +171,10 @@ def test_the_pendant_reads_keys_on_their_edge_and_only_when_ready() -> None:
     given(0.2, ready=True)
     pendant.held = frozenset({"left"})
     assert given(0.3, ready=False) is None  # pressed while the arm moves: ignored
-    pendant.held = frozenset({"forward"})
-    assert pendant_sigma(pendant) == 1.0  # type: ignore[arg-type]
-    pendant.held = frozenset({"back"})
-    assert pendant_sigma(pendant) == -1.0  # type: ignore[arg-type]
+    given(0.4, ready=True)
+    assert given.seen == "left"
+    assert pendant_sigma(frozenset({"forward"})) == 1.0
+    assert pendant_sigma(frozenset({"back"})) == -1.0
 
 
 
